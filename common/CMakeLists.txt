@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(nn)
+add_subdirectory(schema)
+add_subdirectory(config)
+add_subdirectory(cli)

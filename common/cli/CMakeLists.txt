@@ -1,0 +1,1 @@
+# dcada command-line tool

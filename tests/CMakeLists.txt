@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+
+# the shared test main: any spdlog warning or error fails the running test
+add_library(dcada_test_main STATIC test_main.cc)
+target_link_libraries(dcada_test_main PUBLIC GTest::gtest spdlog::spdlog dcada::options)
+
+# dcada_add_test(NAME LABEL unit|integration|slow TIMEOUT s SOURCES ... LIBS ...)
+function(dcada_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE dcada_test_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE DCADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DCADA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(nn)
+add_subdirectory(config)
+add_subdirectory(cli)
+if(DCADA_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
