@@ -1,1 +1,146 @@
-// placeholder
+// warehouse logistics: fixed shelving, random packages, two drop-off zones near opposing sides
+#include <algorithm>
+#include <limits>
+
+#include "common/sim/task.h"
+
+namespace dcada::sim {
+namespace {
+
+// the constant of the shaping term 0.01 * sum_i (20 - dist_i) in SPEC §2
+constexpr double kShapingOffset = 20.0;
+
+class WarehouseTask final : public Task {
+ public:
+  WarehouseTask(const CommonParams& common, const WarehouseParams& p) : common_(common), p_(p) {}
+
+  void Reset(core::Rng& layout, WorldState* s) const override {
+    s->obstacles = p_.shelves;
+    // one robot per quadrant with a bounded random perturbation
+    const double q = p_.world_size / 4.0;
+    const std::array<Vec2, kNumRobots> centres = {
+        Vec2{q, q}, Vec2{3 * q, q}, Vec2{q, 3 * q}, Vec2{3 * q, 3 * q}};
+    for (int i = 0; i < kNumRobots; ++i) {
+      const Vec2 c = centres[static_cast<std::size_t>(i)];
+      const double j = p_.spawn_jitter;
+      auto& robot = s->robots[static_cast<std::size_t>(i)];
+      robot.pos = internal::SamplePoint(layout, -j, j, [&](Vec2 d) {
+                    return !internal::OverlapsAny(c + d, common_.robot_radius, s->obstacles, 0.05);
+                  }) + c;
+      robot.heading = layout.Uniform(-3.141592653589793, 3.141592653589793);
+    }
+    // packages at random free-space locations, away from shelves, zones and robots
+    s->targets.clear();
+    for (int k = 0; k < p_.num_packages; ++k) {
+      Target t;
+      t.kind = TargetKind::kPackage;
+      t.radius = p_.package_radius;
+      t.pos = internal::SamplePoint(layout, 1.0, p_.world_size - 1.0, [&](Vec2 pt) {
+        if (internal::OverlapsAny(pt, p_.package_radius, s->obstacles, 0.5)) return false;
+        if (internal::OverlapsAny(pt, p_.package_radius, p_.dropoff_zones, 0.5)) return false;
+        for (const auto& r : s->robots) {
+          if (Distance(r.pos, pt) < 2.0 * p_.pickup_radius) return false;
+        }
+        return true;
+      });
+      s->targets.push_back(t);
+    }
+    for (const Circle& z : p_.dropoff_zones) {
+      Target t;
+      t.kind = TargetKind::kDropoff;
+      t.pos = {z.x, z.y};
+      t.radius = z.r;
+      s->targets.push_back(t);
+    }
+  }
+
+  double Update(EpisodeCounters before, WorldState* s) const override {
+    auto& c = s->counters;
+    for (auto& robot : s->robots) {
+      if (robot.carrying < 0) {
+        // pick up the nearest pending package within the pickup radius
+        int best = -1;
+        double best_d = p_.pickup_radius;
+        for (std::size_t k = 0; k < s->targets.size(); ++k) {
+          const Target& t = s->targets[k];
+          if (t.kind != TargetKind::kPackage || !t.active) continue;
+          const double d = Distance(robot.pos, t.pos);
+          if (d <= best_d) {
+            best_d = d;
+            best = static_cast<int>(k);
+          }
+        }
+        if (best >= 0) {
+          s->targets[static_cast<std::size_t>(best)].active = false;
+          robot.carrying = best;
+          ++c.picked_up;
+        }
+      } else if (InZone(robot.pos)) {
+        robot.carrying = -1;
+        ++c.delivered;
+      }
+    }
+    double shaping = 0.0;
+    for (const auto& robot : s->robots) shaping += kShapingOffset - TargetDistance(*s, robot);
+    s->success = c.delivered >= p_.success_delivered;
+    return -0.1 + 100.0 * (c.delivered - before.delivered) + 1.0 * (c.picked_up - before.picked_up) -
+           10.0 * (c.collisions - before.collisions) + 0.01 * shaping;
+  }
+
+  void Extra(const WorldState& s, int i, float* out) const override {
+    const auto& robot = s.robots[static_cast<std::size_t>(i)];
+    Vec2 goal{0.0, 0.0};
+    if (robot.carrying >= 0) goal = (NearestZone(robot.pos) - robot.pos) * (1.0 / p_.world_size);
+    out[0] = robot.carrying >= 0 ? 1.0F : 0.0F;
+    out[1] = static_cast<float>(goal.x);
+    out[2] = static_cast<float>(goal.y);
+    out[3] = static_cast<float>(std::min(1.0, s.counters.delivered / double(p_.success_delivered)));
+    out[4] = internal::TimeRemaining(s, common_.horizon);
+  }
+
+  double Progress(const WorldState& s) const override {
+    return std::min(1.0, s.counters.delivered / static_cast<double>(p_.success_delivered));
+  }
+
+  std::vector<NamedCounter> Counters(const WorldState& s) const override {
+    return {{"delivered", s.counters.delivered},
+            {"picked_up", s.counters.picked_up},
+            {"collisions", s.counters.collisions},
+            {"rejected_moves", s.counters.rejected_moves}};
+  }
+
+  double world_size() const override { return p_.world_size; }
+
+ private:
+  bool InZone(Vec2 p) const {
+    return std::any_of(p_.dropoff_zones.begin(), p_.dropoff_zones.end(),
+                       [&](const Circle& z) { return Distance(p, {z.x, z.y}) <= z.r; });
+  }
+  Vec2 NearestZone(Vec2 p) const {
+    Vec2 best{p_.dropoff_zones[0].x, p_.dropoff_zones[0].y};
+    for (const Circle& z : p_.dropoff_zones) {
+      if (Distance(p, {z.x, z.y}) < Distance(p, best)) best = {z.x, z.y};
+    }
+    return best;
+  }
+  // distance to the nearest relevant target: a pending package, or a zone when carrying
+  double TargetDistance(const WorldState& s, const RobotState& robot) const {
+    if (robot.carrying >= 0) return Distance(robot.pos, NearestZone(robot.pos));
+    double best = kShapingOffset;  // no pending package: the term contributes nothing
+    for (const Target& t : s.targets) {
+      if (t.kind == TargetKind::kPackage && t.active) best = std::min(best, Distance(robot.pos, t.pos));
+    }
+    return best;
+  }
+
+  CommonParams common_;
+  WarehouseParams p_;
+};
+
+}  // namespace
+
+std::unique_ptr<Task> MakeWarehouseTask(const CommonParams& common, const WarehouseParams& p) {
+  return std::make_unique<WarehouseTask>(common, p);
+}
+
+}  // namespace dcada::sim

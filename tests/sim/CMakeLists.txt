@@ -1,1 +1,2 @@
-# tests for sim
+dcada_add_test(sim_sensors_test SOURCES sensors_test.cc LIBS dcada::sim)
+dcada_add_test(sim_rewards_test SOURCES rewards_test.cc LIBS dcada::sim)

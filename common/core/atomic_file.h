@@ -1,0 +1,13 @@
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+namespace dcada::core {
+
+/// Writes `content` to `path` atomically: a temporary file in the same directory, flushed and
+/// renamed over the target, so a reader never sees a partial file. Throws std::runtime_error
+/// naming the path on failure (and removes the temporary file).
+void WriteFileAtomic(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace dcada::core
