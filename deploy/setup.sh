@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libeigen3-dev
   cyclonedds-dev cyclonedds-tools
   libprotobuf-dev protobuf-compiler

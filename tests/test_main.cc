@@ -15,8 +15,7 @@ class FailOnWarningSink : public spdlog::sinks::base_sink<std::mutex> {
   void sink_it_(const spdlog::details::log_msg& msg) override {
     if (msg.level >= spdlog::level::warn) {
       const std::string text(msg.payload.data(), msg.payload.size());
-      ADD_FAILURE() << "logged " << spdlog::level::to_string_view(msg.level).data() << ": "
-                    << text;
+      ADD_FAILURE() << "logged " << spdlog::level::to_string_view(msg.level).data() << ": " << text;
     }
   }
   void flush_() override {}

@@ -1,1 +1,27 @@
-# filled by the config work
+# the configs under configs/ are the defaults of every binary: embedded at configure time
+set(DCADA_EMBEDDED_CONFIGS
+  configs/envs/warehouse.pbtxt
+  configs/envs/search_rescue.pbtxt
+  configs/envs/mapping.pbtxt
+  configs/heterogeneity.pbtxt
+  configs/stress.pbtxt
+  configs/methods.pbtxt
+  configs/experiments/default.pbtxt
+  configs/experiments/custom_team.pbtxt)
+dcada_embed_files("${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc" ${DCADA_EMBEDDED_CONFIGS})
+
+add_library(dcada_config
+  tables.cc
+  experiment.cc
+  checkpoint.cc
+  internal/checker.cc
+  internal/convert.cc
+  internal/embedded_tables.cc
+  internal/locator.cc
+  internal/method_fields.cc
+  internal/text_source.cc
+  internal/validate.cc
+  "${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc")
+add_library(dcada::config ALIAS dcada_config)
+# the schema stays private: public headers use plain structs only
+target_link_libraries(dcada_config PUBLIC dcada::sim dcada::nn PRIVATE dcada::schema)

@@ -1,30 +1,67 @@
 #include "common/core/atomic_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace dcada::core {
+namespace {
+
+[[noreturn]] void Fail(const std::filesystem::path& path, const std::string& what) {
+  throw std::runtime_error(path.string() + ": " + what);
+}
+
+std::string Errno() { return std::strerror(errno); }
+
+}  // namespace
 
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view content) {
-  const std::filesystem::path tmp =
-      path.string() + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
-  auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path.string() + ": " + what + ": " + reason);
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) fail("cannot create temporary file");
-  const bool wrote = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  if (std::fclose(f) != 0 || !wrote || !flushed) fail("write failed");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed");
+  namespace fs = std::filesystem;
+  // a hidden temporary beside the target, unique per process and call
+  static std::atomic<unsigned> counter{0};
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) Fail(path, "cannot create directory " + dir.string() + ": " + ec.message());
+  // (built by append: GCC 12 warns falsely on "literal" + std::string, bug 105329)
+  std::string name = ".";
+  name.append(path.filename().string()).append(".tmp-").append(std::to_string(::getpid()));
+  name.append("-").append(std::to_string(counter++));
+  const fs::path tmp = dir / name;
+
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) Fail(path, "cannot write: " + Errno());
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string reason = Errno();
+      ::close(fd);
+      fs::remove(tmp, ec);
+      Fail(path, "cannot write: " + reason);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // durable before visible: fsync, then rename over the target
+  const bool synced = ::fsync(fd) == 0;
+  const std::string sync_reason = synced ? "" : Errno();
+  if (::close(fd) != 0 || !synced) {
+    const std::string reason = synced ? Errno() : sync_reason;
+    fs::remove(tmp, ec);
+    Fail(path, "cannot write: " + reason);
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    Fail(path, "cannot replace: " + ec.message());
+  }
 }
 
 }  // namespace dcada::core

@@ -36,6 +36,9 @@ struct PolicyOutput {
 
 /// Tanh-squashed Gaussian MLP: obs -> 256 -> 256 (ReLU) -> mean head and log-std head.
 /// Weights are immutable after construction; Forward is const and allocation-free.
+/// Forward and Act write into per-instance scratch buffers, so one instance must be used from one
+/// thread at a time; give every thread its own copy (copies are independent). The same input
+/// always gives bit-identical output, whatever the alignment of the caller's buffer.
 class Policy {
  public:
   /// Zero weights (used before loading).
@@ -61,8 +64,11 @@ class Policy {
 
  private:
   PolicyArch arch_;
-  Matrix w1_, w2_, wm_, ws_;
+  Matrix w1_, w2_;
+  Matrix wm_, ws_;  // heads stored transposed, [hidden x action_dim]
   Vector b1_, b2_, bm_, bs_;
+  // scratch for Forward (mutable: Forward is logically const)
+  mutable Vector x_, h1_, h2_;
 };
 
 }  // namespace dcada::nn

@@ -10,7 +10,13 @@ namespace dcada::nn {
 ///   h     = ReLU(W_h z + b_h)              latent -> hidden (32)
 ///   o_hat = o + (W_d h + b_d)              hidden -> d
 /// All parameters live in one flat vector phi (the unit of perturbation); a zero phi is the
-/// exact identity. Layout of phi: W_e (col-major latent x d), b_e, g, beta, W_h, b_h, W_d, b_d.
+/// exact identity. Layout of phi: W_e (col-major latent x d), b_e, g, beta, W_h (col-major
+/// hidden x latent), b_h, W_d (col-major d x hidden), b_d. LayerNorm uses the biased variance over
+/// the latent units: (x - mean) / sqrt(var + eps) * g + beta.
+///
+/// Inputs are expected canonical: finite and without -0.0 (the simulator guarantees this). With a
+/// zero phi the output then equals the input bit for bit; a -0.0 input would come out as +0.0.
+/// Apply writes into per-instance scratch, so one instance must be used from one thread at a time.
 class Transform {
  public:
   static constexpr int kLatent = 32;
@@ -28,11 +34,14 @@ class Transform {
   void set_params(const Eigen::VectorXf& phi);
   Eigen::VectorXf& mutable_params() { return phi_; }
 
-  /// o_hat = g_phi(o) for one observation of length obs_dim; allocation-free.
+  /// o_hat = g_phi(o) for one observation of length obs_dim; allocation-free. `out` may be the
+  /// same buffer as `obs` (in place) but must not otherwise overlap it.
   void Apply(const float* obs, float* out) const;
 
  private:
   int obs_dim_;
+  // offsets of the blocks of phi_, in layout order
+  Eigen::Index off_be_, off_g_, off_beta_, off_wh_, off_bh_, off_wd_, off_bd_;
   Eigen::VectorXf phi_;
   // scratch for Apply (mutable: Apply is logically const)
   mutable Eigen::VectorXf z_, h_, delta_;

@@ -6,7 +6,6 @@
 
 namespace dcada::sim {
 
-
 namespace {
 
 class MappingTask final : public Task {
@@ -29,15 +28,7 @@ class MappingTask final : public Task {
     s->obstacles = p_.obstacles;
     s->targets.clear();
     const Vec2 centre{p_.world_size / 2.0, p_.world_size / 2.0};
-    const double h = p_.spawn_spacing / 2.0;
-    const std::array<Vec2, kNumRobots> offsets = {Vec2{-h, -h}, Vec2{h, -h}, Vec2{-h, h}, Vec2{h, h}};
-    for (int i = 0; i < kNumRobots; ++i) {
-      auto& robot = s->robots[static_cast<std::size_t>(i)];
-      robot.pos = centre + offsets[static_cast<std::size_t>(i)] +
-                  Vec2{layout.Uniform(-p_.spawn_jitter, p_.spawn_jitter),
-                       layout.Uniform(-p_.spawn_jitter, p_.spawn_jitter)};
-      robot.heading = layout.Uniform(-3.141592653589793, 3.141592653589793);
-    }
+    internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
     // unexplorable cells are pre-marked so that they never count as newly explored
     s->grid.assign(explorable_.size(), 0);
     for (std::size_t k = 0; k < explorable_.size(); ++k) s->grid[k] = explorable_[k] == 0 ? 1 : 0;

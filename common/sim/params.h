@@ -59,14 +59,14 @@ struct StressParams {
 struct CommonParams {
   int horizon = 0;
   double dt = 0;
-  double max_speed = 0;          ///< velocity command = action * max_speed (per axis)
-  double robot_radius = 0;      ///< a move whose disk would overlap an obstacle is rejected
-  double collision_radius = 0;   ///< robot-robot distance below which a collision event fires
-  double depth_range = 0;        ///< normalisation of depth rays and RGB target distances
-  double lidar_noise_std = 0;   ///< per-ray Gaussian noise on normalised LiDAR
-  double depth_noise_std = 0;   ///< per-ray Gaussian noise on normalised depth
-  double rgb_noise_std = 0;    ///< noise on RGB proximity features of visible targets
-  bool lidar_sees_robots = false;   ///< other robots are circles of robot_radius for LiDAR/depth
+  double max_speed = 0;            ///< velocity command = action * max_speed (per axis)
+  double robot_radius = 0;         ///< a move whose disk would overlap an obstacle is rejected
+  double collision_radius = 0;     ///< robot-robot distance below which a collision event fires
+  double depth_range = 0;          ///< normalisation of depth rays and RGB target distances
+  double lidar_noise_std = 0;      ///< per-ray Gaussian noise on normalised LiDAR
+  double depth_noise_std = 0;      ///< per-ray Gaussian noise on normalised depth
+  double rgb_noise_std = 0;        ///< noise on RGB proximity features of visible targets
+  bool lidar_sees_robots = false;  ///< other robots are circles of robot_radius for LiDAR/depth
   bool operator==(const CommonParams&) const = default;
 };
 
@@ -76,8 +76,8 @@ struct WarehouseParams {
   std::vector<Circle> dropoff_zones;  ///< two zones near opposing sides
   int num_packages = 0;
   double pickup_radius = 0;
-  double package_radius = 0;       ///< size of a package for placement and RGB
-  double spawn_jitter = 0;          ///< bounded perturbation around each quadrant centre
+  double package_radius = 0;  ///< size of a package for placement and RGB
+  double spawn_jitter = 0;    ///< bounded perturbation around each quadrant centre
   int success_delivered = 0;
   bool operator==(const WarehouseParams&) const = default;
 };
@@ -90,21 +90,21 @@ struct SearchRescueParams {
   int num_victims = 0;
   double detection_radius = 0;
   double rescue_radius = 0;
-  double health_decay = 0;        ///< health lost per step, from 1.0, floored at 0
-  double coverage_cell = 0;         ///< coarse-grid cell size for the coverage term
-  double spawn_spacing = 0;         ///< robots start in a 2x2 formation at the centre
+  double health_decay = 0;   ///< health lost per step, from 1.0, floored at 0
+  double coverage_cell = 0;  ///< coarse-grid cell size for the coverage term
+  double spawn_spacing = 0;  ///< robots start in a 2x2 formation at the centre
   double spawn_jitter = 0;
-  double clear_radius = 0;          ///< no debris within this distance of the spawn centre
+  double clear_radius = 0;  ///< no debris within this distance of the spawn centre
   int success_rescued = 0;
   bool operator==(const SearchRescueParams&) const = default;
 };
 
 struct MappingParams {
   double world_size = 0;
-  double cell_size = 0;             ///< grid resolution
-  double sensing_radius = 0;        ///< cells whose centre is within this of a robot are explored
-  std::vector<Circle> obstacles;      ///< fixed pillars
-  double spawn_spacing = 0;         ///< robots start in a 2x2 formation at the centre
+  double cell_size = 0;           ///< grid resolution
+  double sensing_radius = 0;      ///< cells whose centre is within this of a robot are explored
+  std::vector<Circle> obstacles;  ///< fixed pillars
+  double spawn_spacing = 0;       ///< robots start in a 2x2 formation at the centre
   double spawn_jitter = 0;
   double success_coverage = 0;
   bool operator==(const MappingParams&) const = default;
@@ -114,9 +114,9 @@ struct MappingParams {
 struct EnvParams {
   EnvKind kind = EnvKind::kMapping;
   CommonParams common;
-  WarehouseParams warehouse;        ///< used when kind == kWarehouse
-  SearchRescueParams search_rescue; ///< used when kind == kSearchRescue
-  MappingParams mapping;            ///< used when kind == kMapping
+  WarehouseParams warehouse;         ///< used when kind == kWarehouse
+  SearchRescueParams search_rescue;  ///< used when kind == kSearchRescue
+  MappingParams mapping;             ///< used when kind == kMapping
   bool operator==(const EnvParams&) const = default;
 };
 

@@ -10,20 +10,14 @@ namespace {
 class SearchRescueTask final : public Task {
  public:
   SearchRescueTask(const CommonParams& common, const SearchRescueParams& p)
-      : common_(common), p_(p), coarse_n_(static_cast<int>(std::ceil(p.world_size / p.coverage_cell))) {}
+      : common_(common),
+        p_(p),
+        coarse_n_(static_cast<int>(std::ceil(p.world_size / p.coverage_cell))) {}
 
   void Reset(core::Rng& layout, WorldState* s) const override {
     // robots enter together: a 2x2 formation at the centre with a small perturbation
     const Vec2 centre{p_.world_size / 2.0, p_.world_size / 2.0};
-    const double h = p_.spawn_spacing / 2.0;
-    const std::array<Vec2, kNumRobots> offsets = {Vec2{-h, -h}, Vec2{h, -h}, Vec2{-h, h}, Vec2{h, h}};
-    for (int i = 0; i < kNumRobots; ++i) {
-      auto& robot = s->robots[static_cast<std::size_t>(i)];
-      robot.pos = centre + offsets[static_cast<std::size_t>(i)] +
-                  Vec2{layout.Uniform(-p_.spawn_jitter, p_.spawn_jitter),
-                       layout.Uniform(-p_.spawn_jitter, p_.spawn_jitter)};
-      robot.heading = layout.Uniform(-3.141592653589793, 3.141592653589793);
-    }
+    internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
     // randomly placed debris, keeping the entry area clear and debris disjoint
     s->obstacles.clear();
     for (int k = 0; k < p_.num_debris; ++k) {

@@ -82,16 +82,15 @@ void SenseDepth(const SensorGeometry& g, const Scene& scene, const RobotState& r
   const double c = std::cos(robot.heading);
   const double s = std::sin(robot.heading);
   for (int k = 0; k < kDepthOut; ++k) {
-    const double d =
-        CastRay(scene, robot.pos, Rotate(g.depth_dirs[static_cast<std::size_t>(k)], c, s),
-                depth_range);
+    const double d = CastRay(scene, robot.pos,
+                             Rotate(g.depth_dirs[static_cast<std::size_t>(k)], c, s), depth_range);
     out[k] = Clip01(d / depth_range + noise_std * rng.Normal());
   }
 }
 
 void SenseRgb(const SensorGeometry& g, const std::vector<Circle>& obstacles,
-              const RobotState& robot, const std::vector<VisualTarget>& targets,
-              double depth_range, double noise_std, core::Rng& rng, float* out) {
+              const RobotState& robot, const std::vector<VisualTarget>& targets, double depth_range,
+              double noise_std, core::Rng& rng, float* out) {
   std::fill(out, out + kRgbOut, kRgbFill);
   if (!g.suite.has_rgb) return;
   // visible targets: inside range and FOV, line of sight not blocked by an obstacle

@@ -45,8 +45,8 @@ void SenseDepth(const SensorGeometry& g, const Scene& scene, const RobotState& r
 /// [proximity = 1 - d / depth_range, sin(bearing), cos(bearing), class]; empty slots are 0.
 /// A target is visible inside the FOV and range when no obstacle blocks the line of sight.
 void SenseRgb(const SensorGeometry& g, const std::vector<Circle>& obstacles,
-              const RobotState& robot, const std::vector<VisualTarget>& targets,
-              double depth_range, double noise_std, core::Rng& rng, float* out);
+              const RobotState& robot, const std::vector<VisualTarget>& targets, double depth_range,
+              double noise_std, core::Rng& rng, float* out);
 
 inline constexpr float kLidarFill = 1.0F;
 inline constexpr float kRgbFill = 0.0F;

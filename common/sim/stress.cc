@@ -8,7 +8,8 @@ void ResetDelay(const StressParams& stress, const float* first_obs, int dim, Del
   const auto slots = static_cast<std::size_t>(stress.delay_steps + 1);
   const auto d = static_cast<std::size_t>(dim);
   line->buffer.resize(slots * d);
-  for (std::size_t k = 0; k < slots; ++k) std::copy(first_obs, first_obs + dim, &line->buffer[k * d]);
+  for (std::size_t k = 0; k < slots; ++k)
+    std::copy(first_obs, first_obs + dim, &line->buffer[k * d]);
   line->head = 0;
 }
 

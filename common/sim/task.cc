@@ -1,6 +1,8 @@
 #include "common/sim/task.h"
 
 #include <algorithm>
+#include <array>
+#include <numbers>
 
 namespace dcada::sim {
 
@@ -10,6 +12,17 @@ bool OverlapsAny(Vec2 p, double r, const std::vector<Circle>& circles, double cl
     const double reach = r + c.r + clearance;
     return (p - Vec2{c.x, c.y}).SquaredNorm() < reach * reach;
   });
+}
+
+void SpawnFormation(core::Rng& rng, Vec2 centre, double spacing, double jitter, WorldState* s) {
+  const double h = spacing / 2.0;
+  const std::array<Vec2, kNumRobots> offsets = {Vec2{-h, -h}, Vec2{h, -h}, Vec2{-h, h}, Vec2{h, h}};
+  for (std::size_t i = 0; i < kNumRobots; ++i) {
+    auto& robot = s->robots[i];
+    robot.pos =
+        centre + offsets[i] + Vec2{rng.Uniform(-jitter, jitter), rng.Uniform(-jitter, jitter)};
+    robot.heading = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+  }
 }
 }  // namespace internal
 

@@ -34,8 +34,7 @@ class Task {
 };
 
 std::unique_ptr<Task> MakeWarehouseTask(const CommonParams& common, const WarehouseParams& p);
-std::unique_ptr<Task> MakeSearchRescueTask(const CommonParams& common,
-                                           const SearchRescueParams& p);
+std::unique_ptr<Task> MakeSearchRescueTask(const CommonParams& common, const SearchRescueParams& p);
 std::unique_ptr<Task> MakeMappingTask(const CommonParams& common, const MappingParams& p);
 
 /// Shared layout helpers for the tasks.
@@ -53,6 +52,9 @@ Vec2 SamplePoint(core::Rng& rng, double lo, double hi, Ok ok, int tries = 1000) 
   }
   return p;
 }
+/// a 2x2 formation of the team around `centre` (spacing apart), each robot perturbed
+/// uniformly by up to `jitter` per axis and given a random heading
+void SpawnFormation(core::Rng& rng, Vec2 centre, double spacing, double jitter, WorldState* s);
 /// time remaining in [0, 1]
 inline float TimeRemaining(const WorldState& s, int horizon) {
   return static_cast<float>(horizon - s.t) / static_cast<float>(horizon);

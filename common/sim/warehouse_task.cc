@@ -1,6 +1,6 @@
 // warehouse logistics: fixed shelving, random packages, two drop-off zones near opposing sides
 #include <algorithm>
-#include <limits>
+#include <numbers>
 
 #include "common/sim/task.h"
 
@@ -18,16 +18,19 @@ class WarehouseTask final : public Task {
     s->obstacles = p_.shelves;
     // one robot per quadrant with a bounded random perturbation
     const double q = p_.world_size / 4.0;
-    const std::array<Vec2, kNumRobots> centres = {
-        Vec2{q, q}, Vec2{3 * q, q}, Vec2{q, 3 * q}, Vec2{3 * q, 3 * q}};
+    const std::array<Vec2, kNumRobots> centres = {Vec2{q, q}, Vec2{3 * q, q}, Vec2{q, 3 * q},
+                                                  Vec2{3 * q, 3 * q}};
     for (int i = 0; i < kNumRobots; ++i) {
       const Vec2 c = centres[static_cast<std::size_t>(i)];
       const double j = p_.spawn_jitter;
       auto& robot = s->robots[static_cast<std::size_t>(i)];
-      robot.pos = internal::SamplePoint(layout, -j, j, [&](Vec2 d) {
-                    return !internal::OverlapsAny(c + d, common_.robot_radius, s->obstacles, 0.05);
-                  }) + c;
-      robot.heading = layout.Uniform(-3.141592653589793, 3.141592653589793);
+      robot.pos = internal::SamplePoint(layout, -j, j,
+                                        [&](Vec2 d) {
+                                          return !internal::OverlapsAny(c + d, common_.robot_radius,
+                                                                        s->obstacles, 0.05);
+                                        }) +
+                  c;
+      robot.heading = layout.Uniform(-std::numbers::pi, std::numbers::pi);
     }
     // packages at random free-space locations, away from shelves, zones and robots
     s->targets.clear();
@@ -83,8 +86,9 @@ class WarehouseTask final : public Task {
     double shaping = 0.0;
     for (const auto& robot : s->robots) shaping += kShapingOffset - TargetDistance(*s, robot);
     s->success = c.delivered >= p_.success_delivered;
-    return -0.1 + 100.0 * (c.delivered - before.delivered) + 1.0 * (c.picked_up - before.picked_up) -
-           10.0 * (c.collisions - before.collisions) + 0.01 * shaping;
+    return -0.1 + 100.0 * (c.delivered - before.delivered) +
+           1.0 * (c.picked_up - before.picked_up) - 10.0 * (c.collisions - before.collisions) +
+           0.01 * shaping;
   }
 
   void Extra(const WorldState& s, int i, float* out) const override {
@@ -113,8 +117,9 @@ class WarehouseTask final : public Task {
 
  private:
   bool InZone(Vec2 p) const {
-    return std::any_of(p_.dropoff_zones.begin(), p_.dropoff_zones.end(),
-                       [&](const Circle& z) { return Distance(p, {z.x, z.y}) <= z.r; });
+    return std::any_of(p_.dropoff_zones.begin(), p_.dropoff_zones.end(), [&](const Circle& z) {
+      return Distance(p, {z.x, z.y}) <= z.r;
+    });
   }
   Vec2 NearestZone(Vec2 p) const {
     Vec2 best{p_.dropoff_zones[0].x, p_.dropoff_zones[0].y};
@@ -128,7 +133,8 @@ class WarehouseTask final : public Task {
     if (robot.carrying >= 0) return Distance(robot.pos, NearestZone(robot.pos));
     double best = kShapingOffset;  // no pending package: the term contributes nothing
     for (const Target& t : s.targets) {
-      if (t.kind == TargetKind::kPackage && t.active) best = std::min(best, Distance(robot.pos, t.pos));
+      if (t.kind == TargetKind::kPackage && t.active)
+        best = std::min(best, Distance(robot.pos, t.pos));
     }
     return best;
   }

@@ -34,7 +34,8 @@ World::World(const EnvParams& params, const TeamSensors& sensors, const StressPa
       layout_(ObsLayout::For(params.kind)),
       task_(MakeTask(params)) {
   for (int i = 0; i < kNumRobots; ++i) {
-    geometry_[static_cast<std::size_t>(i)] = MakeSensorGeometry(sensors[static_cast<std::size_t>(i)]);
+    geometry_[static_cast<std::size_t>(i)] =
+        MakeSensorGeometry(sensors[static_cast<std::size_t>(i)]);
   }
 }
 
@@ -140,20 +141,22 @@ void World::SenseClean(WorldState* s, int i, float* out) const {
       scene.robots[static_cast<std::size_t>(scene.num_robots++)] = {p.x, p.y, c.robot_radius};
     }
   }
-  SenseLidar(g, scene, robot, c.lidar_noise_std, rng, &s->scratch_rays, out + layout_.lidar_offset());
+  SenseLidar(g, scene, robot, c.lidar_noise_std, rng, &s->scratch_rays,
+             out + layout_.lidar_offset());
   // camera targets: pending task targets, or teammates where the task has none
   auto& visual = s->scratch_visual;
   visual.clear();
   for (const Target& t : s->targets) {
     if (!t.active) continue;
-    const float cls = t.kind == TargetKind::kPackage  ? 1.0F
+    const float cls = t.kind == TargetKind::kPackage   ? 1.0F
                       : t.kind == TargetKind::kDropoff ? 0.5F
                                                        : static_cast<float>(t.health);
     visual.push_back({t.pos, t.radius, cls});
   }
   if (task_->RgbSeesTeammates()) {
     for (int k = 0; k < kNumRobots; ++k) {
-      if (k != i) visual.push_back({s->robots[static_cast<std::size_t>(k)].pos, c.robot_radius, 1.0F});
+      if (k != i)
+        visual.push_back({s->robots[static_cast<std::size_t>(k)].pos, c.robot_radius, 1.0F});
     }
   }
   SenseRgb(g, s->obstacles, robot, visual, c.depth_range, c.rgb_noise_std, rng,

@@ -16,9 +16,9 @@ using JointAction = std::array<Action, kNumRobots>;
 
 struct RobotState {
   Vec2 pos;
-  Vec2 vel;             ///< velocity actually applied in the last step (0 if the move was rejected)
-  double heading = 0.0; ///< sensors point along the heading: the direction of the last command
-  int carrying = -1;    ///< warehouse: index of the carried package, -1 when empty
+  Vec2 vel;  ///< velocity actually applied in the last step (0 if the move was rejected)
+  double heading = 0.0;  ///< sensors point along the heading: the direction of the last command
+  int carrying = -1;     ///< warehouse: index of the carried package, -1 when empty
 };
 
 enum class TargetKind { kPackage, kDropoff, kVictim };

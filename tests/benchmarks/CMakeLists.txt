@@ -1,1 +1,10 @@
 # tests for benchmarks
+find_package(benchmark REQUIRED)
+
+# forward passes of the shared policy and the observation transform
+add_executable(dcada_bench_nn nn_bench.cc)
+target_link_libraries(dcada_bench_nn PRIVATE benchmark::benchmark dcada::nn)
+
+# one joint step of the whole team per environment (sensors, transform, policy, physics)
+add_executable(dcada_bench_step step_bench.cc)
+target_link_libraries(dcada_bench_step PRIVATE benchmark::benchmark dcada::eval dcada::config)

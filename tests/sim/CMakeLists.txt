@@ -1,2 +1,3 @@
 dcada_add_test(sim_sensors_test SOURCES sensors_test.cc LIBS dcada::sim)
 dcada_add_test(sim_rewards_test SOURCES rewards_test.cc LIBS dcada::sim)
+dcada_add_test(sim_world_test SOURCES world_test.cc LIBS dcada::sim dcada::config)

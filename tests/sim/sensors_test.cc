@@ -95,8 +95,8 @@ TEST(LidarTest, WallDistanceNormalisedByOwnRange) {
   std::vector<float> scratch;
   float out[kLidarOut];
   SenseLidar(MakeSensorGeometry(Lidar(16, 8.0)), scene, robot, 0.0, rng, &scratch, out);
-  EXPECT_FLOAT_EQ(out[8], 2.0F / 8.0F);   // -x wall at distance 2
-  EXPECT_FLOAT_EQ(out[0], 1.0F);          // +x wall at 8 = range
+  EXPECT_FLOAT_EQ(out[8], 2.0F / 8.0F);  // -x wall at distance 2
+  EXPECT_FLOAT_EQ(out[0], 1.0F);         // +x wall at 8 = range
   SenseLidar(MakeSensorGeometry(Lidar(16, 4.0)), scene, robot, 0.0, rng, &scratch, out);
   EXPECT_FLOAT_EQ(out[8], 0.5F);
 }

@@ -1,0 +1,53 @@
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "common/cli/commands.h"
+#include "common/sim/params.h"
+
+namespace dcada::cli {
+
+int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
+  const config::Experiment exp =
+      config::LoadExperiment(opts.experiment.ConfigPath(), opts.experiment.ToOverrides());
+  const sim::ObsLayout layout = sim::ObsLayout::For(exp.env.kind);
+  nlohmann::ordered_json j;
+  j["env"] = std::string(sim::EnvName(exp.env.kind));
+  j["level"] = exp.level;
+  j["stress"] = exp.stress.name;
+  j["obs_dim"] = layout.dim();
+  j["layout"] = layout.Describe();
+  char hash[32];
+  std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(layout.Hash()));
+  j["layout_hash"] = hash;
+  auto segment = [](const char* name, int offset, int size) {
+    return nlohmann::ordered_json{{"name", name}, {"offset", offset}, {"size", size}};
+  };
+  j["segments"] = nlohmann::ordered_json::array(
+      {segment("pos", layout.pos_offset(), 2), segment("vel", layout.vel_offset(), 2),
+       segment("extra", layout.extra_offset(), layout.extra_dim),
+       segment("lidar", layout.lidar_offset(), sim::kLidarOut),
+       segment("rgb", layout.rgb_offset(), sim::kRgbOut),
+       segment("depth", layout.depth_offset(), sim::kDepthOut)});
+  auto robots = nlohmann::ordered_json::array();
+  for (int i = 0; i < sim::kNumRobots; ++i) {
+    const sim::SensorSuite& s = exp.sensors[static_cast<std::size_t>(i)];
+    nlohmann::ordered_json r;
+    r["robot"] = "R" + std::to_string(i + 1);
+    r["lidar"] = s.has_lidar ? nlohmann::ordered_json{{"range", s.lidar_range},
+                                                      {"native_rays", s.lidar_rays}}
+                             : nlohmann::ordered_json(nullptr);
+    r["rgb"] = s.has_rgb;
+    r["depth"] = s.has_depth;
+    r["fov_deg"] = (s.has_rgb || s.has_depth) ? nlohmann::ordered_json(s.fov_deg)
+                                              : nlohmann::ordered_json(nullptr);
+    robots.push_back(r);
+  }
+  j["robots"] = robots;
+  j["stress_params"] = {{"noise_std", exp.stress.noise_std},
+                        {"dropout_prob", exp.stress.dropout_prob},
+                        {"delay_steps", exp.stress.delay_steps}};
+  out << j.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace dcada::cli

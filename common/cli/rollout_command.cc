@@ -1,0 +1,143 @@
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+
+#include "common/cli/commands.h"
+#include "common/cli/policy_source.h"
+#include "common/core/atomic_file.h"
+#include "common/core/rng.h"
+#include "common/eval/episode.h"
+#include "common/sim/world.h"
+
+namespace dcada::cli {
+namespace {
+
+nlohmann::ordered_json EpisodeJson(const eval::EpisodeRecord& r) {
+  nlohmann::ordered_json j;
+  j["episode"] = r.episode;
+  j["seed"] = r.seed;
+  j["reward"] = r.reward;
+  j["success"] = r.success;
+  j["progress"] = r.progress;
+  j["steps"] = r.steps;
+  for (const auto& [name, value] : r.counters) j[name] = value;
+  return j;
+}
+
+struct Stats {
+  double mean = 0.0;
+  double std = 0.0;
+};
+Stats MeanStd(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x / static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double ss = 0.0;
+    for (double x : v) ss += (x - s.mean) * (x - s.mean);
+    s.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  }
+  return s;
+}
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+int RunRollout(const RolloutOptions& opts, std::ostream& out) {
+  if (opts.episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+  if (opts.format != "jsonl" && opts.format != "table") {
+    throw std::invalid_argument("--format: unknown value '" + opts.format +
+                                "'; allowed: jsonl, table");
+  }
+  config::Overrides overrides = opts.experiment.ToOverrides();
+  if (!opts.checkpoint.empty()) overrides.checkpoint = opts.checkpoint;
+  const config::Experiment exp = config::LoadExperiment(opts.experiment.ConfigPath(), overrides);
+  const sim::World world(exp.env, exp.sensors, exp.stress);
+  const PolicyChoice choice = opts.zero_action     ? PolicyChoice::kZeroAction
+                              : opts.random_policy ? PolicyChoice::kRandomInit
+                                                   : PolicyChoice::kCheckpoint;
+  const PolicySource source = ResolvePolicy(exp, choice, !opts.checkpoint.empty());
+  auto controller = MakeController(source);
+  spdlog::info("rollout: {} {} {} with {}, {} episodes from seed {}", sim::EnvName(exp.env.kind),
+               exp.level, exp.stress.name, source.description, opts.episodes, exp.seed);
+
+  // episodes run from seeds derived from (run seed, episode index)
+  sim::WorldState state;
+  std::vector<eval::EpisodeRecord> records;
+  std::string lines;
+  const auto start = std::chrono::steady_clock::now();
+  long long total_steps = 0;
+  for (int e = 0; e < opts.episodes; ++e) {
+    const auto index = static_cast<std::uint64_t>(e);
+    eval::EpisodeRecord rec =
+        eval::RunEpisode(world, core::EpisodeSeed(exp.seed, index), *controller, &state);
+    rec.episode = index;
+    total_steps += rec.steps;
+    const std::string line = EpisodeJson(rec).dump();
+    lines += line + "\n";
+    if (opts.format == "jsonl") out << line << "\n" << std::flush;
+    records.push_back(std::move(rec));
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // summary across episodes
+  std::vector<double> rewards, progress, steps;
+  double successes = 0.0;
+  for (const auto& r : records) {
+    rewards.push_back(r.reward);
+    progress.push_back(r.progress);
+    steps.push_back(r.steps);
+    successes += r.success ? 1.0 : 0.0;
+  }
+  const Stats rw = MeanStd(rewards);
+  const Stats pg = MeanStd(progress);
+  nlohmann::ordered_json summary;
+  summary["summary"] = true;
+  summary["env"] = std::string(sim::EnvName(exp.env.kind));
+  summary["level"] = exp.level;
+  summary["stress"] = exp.stress.name;
+  summary["policy"] = source.description;
+  summary["seed"] = exp.seed;
+  summary["episodes"] = opts.episodes;
+  summary["mean_reward"] = rw.mean;
+  summary["std_reward"] = rw.std;
+  summary["success_rate"] = successes / opts.episodes;
+  summary["mean_progress"] = pg.mean;
+  summary["std_progress"] = pg.std;
+  summary["mean_steps"] = MeanStd(steps).mean;
+  summary["wall_seconds"] = seconds;
+  summary["steps_per_second"] = seconds > 0 ? static_cast<double>(total_steps) / seconds : 0.0;
+  lines += summary.dump() + "\n";
+  if (!opts.out_file.empty()) core::WriteFileAtomic(opts.out_file, lines);
+
+  if (opts.format == "jsonl") {
+    out << summary.dump() << "\n";
+    return 0;
+  }
+  out << "| episode | reward | success | progress | steps |\n|---:|---:|:---:|---:|---:|\n";
+  for (const auto& r : records) {
+    out << "| " << r.episode << " | " << Fixed(r.reward, 1) << " | " << (r.success ? "yes" : "no")
+        << " | " << Fixed(r.progress, 3) << " | " << r.steps << " |\n";
+  }
+  out << "\n"
+      << sim::EnvName(exp.env.kind) << " " << exp.level << " (" << exp.stress.name << "), "
+      << source.description << ": reward " << Fixed(rw.mean, 1) << " ± " << Fixed(rw.std, 1)
+      << ", success " << Fixed(100.0 * successes / opts.episodes, 0) << "%, progress "
+      << Fixed(pg.mean, 3) << " ± " << Fixed(pg.std, 3) << ", "
+      << Fixed(summary["steps_per_second"].get<double>(), 0) << " joint steps/s\n";
+  return 0;
+}
+
+}  // namespace dcada::cli

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/nn/policy.h"
+#include "common/sim/params.h"
+
+namespace dcada::config {
+
+/// Value of the checkpoint's format field; other values are refused.
+inline constexpr std::string_view kCheckpointFormat = "dcada.checkpoint.v1";
+
+/// A checkpoint that cannot be written, read or used for the expected environment. The message
+/// starts with the file's path; a layout mismatch reads
+///   "<file>: checkpoint is for environment 'warehouse' (layout warehouse:pos@0+2,...;
+///    obs_dim 73) but 'mapping' expects layout mapping:pos@0+2,...; obs_dim 70".
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What a checkpoint was trained for and how.
+struct CheckpointMeta {
+  std::string env;                ///< sim::EnvName of the environment
+  std::string layout;             ///< sim::ObsLayout::Describe() of that environment
+  std::uint64_t layout_hash = 0;  ///< sim::ObsLayout::Hash()
+  std::string command;            ///< the command line that produced it
+  std::uint64_t seed = 0;
+  std::uint64_t steps = 0;  ///< environment steps of training
+  std::string git_revision;
+  std::string created_utc;  ///< ISO 8601, e.g. "2026-01-31T12:00:00Z"
+  std::map<std::string, double> metrics;
+  std::string notes;
+  bool operator==(const CheckpointMeta&) const = default;
+};
+
+/// Metadata for `env` (name, layout and hash filled in) created now.
+CheckpointMeta MakeMeta(sim::EnvKind env, std::string command, std::uint64_t seed,
+                        std::uint64_t steps);
+
+/// Writes policy, metadata and the optional value network as binary protobuf, atomically (a
+/// temporary file in the same directory, then a rename); creates missing parent directories.
+/// Throws CheckpointError if meta does not describe an environment's layout that matches the
+/// policy's obs_dim, or on an I/O error.
+void SaveCheckpoint(const std::filesystem::path& file, const nn::Policy& policy,
+                    const CheckpointMeta& meta, const std::vector<nn::NamedTensor>& value = {});
+
+struct LoadedCheckpoint {
+  nn::Policy policy;
+  CheckpointMeta meta;
+  std::vector<nn::NamedTensor> value;  ///< empty if none was saved
+};
+
+/// Reads a checkpoint and verifies its format, environment, layout text and hash and obs_dim
+/// against sim::ObsLayout::For(expected_env); throws CheckpointError on any mismatch or an
+/// unreadable or corrupt file.
+LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& file, sim::EnvKind expected_env);
+
+/// Only the metadata, without any environment check (to inspect a file).
+CheckpointMeta ReadCheckpointMeta(const std::filesystem::path& file);
+
+}  // namespace dcada::config

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "common/config/method_params.h"
+#include "common/sim/params.h"
+
+namespace dcada::config {
+
+/// One fully resolved and validated run configuration.
+struct Experiment {
+  sim::EnvParams env;
+  std::string level;  ///< a level name, or a free label when the config lists its robots
+  sim::TeamSensors sensors;
+  sim::StressParams stress;
+  MethodParams method;
+  std::uint64_t seed = 0;
+  std::uint64_t budget = 0;  ///< joint environment steps
+  std::string checkpoint;    ///< path of the frozen policy, "{env}" already replaced
+  bool operator==(const Experiment&) const = default;
+};
+
+/// What command-line flags set; each given value wins over the config files. Errors in these
+/// values name the flag: --env, --level, --stress, --method, --ablation, --seed, --budget,
+/// --checkpoint.
+struct Overrides {
+  std::optional<std::string> env;
+  std::optional<std::string> level;
+  std::optional<std::string> stress;
+  std::optional<std::string> method;
+  std::optional<std::string> ablation;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> budget;
+  std::optional<std::string> checkpoint;
+};
+
+/// Resolves a run: the embedded configs/experiments/default.pbtxt, then `file` (field-wise;
+/// a list given replaces the list), then `overrides`. Then the environment's embedded
+/// parameters overridden field-wise by env_params, the sensors of the level (or the file's four
+/// robots), the stress condition (overridden by stress_params) and the method with its ablation
+/// (overridden by the method fields given). Throws ConfigError on any problem.
+Experiment LoadExperiment(const std::optional<std::filesystem::path>& file,
+                          const Overrides& overrides = {});
+
+/// The same with the user config given as text; `source` names it in error messages.
+Experiment LoadExperimentText(std::string_view text, std::string_view source,
+                              const Overrides& overrides = {});
+
+/// The complete resolved config as protobuf text (dcada.schema.ExperimentConfig), for run
+/// metadata: LoadExperimentText of it gives back an equal Experiment.
+std::string ExperimentToText(const Experiment& experiment);
+
+}  // namespace dcada::config

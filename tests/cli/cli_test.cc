@@ -1,0 +1,179 @@
+// the dcada binary as a user runs it: real process, real output
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/config/checkpoint.h"
+#include "common/nn/policy.h"
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout and stderr interleaved
+};
+
+Result Dcada(const std::string& args) {
+  const std::string cmd = std::string(DCADA_BINARY_DIR) + "/dcada " + args + " 2>&1";
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+  const int raw = ::pclose(p);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+Result DcadaStdout(const std::string& args) { return Dcada(args + " --log-level off"); }
+
+std::vector<nlohmann::json> JsonLines(const std::string& text) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
+  }
+  return lines;
+}
+
+std::filesystem::path TempPath(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dcada_cli_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+TEST(CliTest, DescribeH3ReportsLayoutAndSuites) {
+  const Result r = DcadaStdout("describe --env warehouse --level H3");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["obs_dim"], 73);
+  ASSERT_EQ(j["segments"].size(), 6U);
+  EXPECT_EQ(j["segments"][2]["name"], "extra");
+  EXPECT_EQ(j["segments"][2]["size"], 5);
+  EXPECT_EQ(j["segments"][5]["offset"], 57);
+  ASSERT_EQ(j["robots"].size(), 4U);
+  // H3: R1 LiDAR 8.0/32 no camera; R2 RGB only; R3 depth only; R4 LiDAR 3.0/8 RGB + depth
+  EXPECT_EQ(j["robots"][0]["lidar"]["native_rays"], 32);
+  EXPECT_EQ(j["robots"][0]["rgb"], false);
+  EXPECT_TRUE(j["robots"][1]["lidar"].is_null());
+  EXPECT_EQ(j["robots"][1]["rgb"], true);
+  EXPECT_EQ(j["robots"][2]["depth"], true);
+  EXPECT_EQ(j["robots"][2]["rgb"], false);
+  EXPECT_EQ(j["robots"][3]["lidar"]["range"], 3.0);
+  for (const char* env : {"search_rescue", "mapping"}) {
+    const auto d = nlohmann::json::parse(DcadaStdout(std::string("describe --env ") + env).out);
+    EXPECT_EQ(d["obs_dim"], std::string(env) == "mapping" ? 70 : 71);
+  }
+}
+
+TEST(CliTest, RolloutPrintsOneLinePerEpisodeAndASummary) {
+  const Result r = DcadaStdout(
+      "rollout --env search_rescue --level H1 --episodes 3 --seed 4 "
+      "--random-policy");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto lines = JsonLines(r.out);
+  ASSERT_EQ(lines.size(), 4U);
+  double sum = 0;
+  for (int e = 0; e < 3; ++e) {
+    const auto& l = lines[static_cast<std::size_t>(e)];
+    EXPECT_EQ(l["episode"], e);
+    for (const char* key :
+         {"reward", "success", "progress", "steps", "collisions", "found", "rescued"}) {
+      EXPECT_TRUE(l.contains(key)) << key;
+    }
+    EXPECT_GT(l["steps"].get<int>(), 0);
+    EXPECT_LE(l["steps"].get<int>(), 500);
+    sum += l["reward"].get<double>();
+  }
+  const auto& s = lines[3];
+  EXPECT_EQ(s["summary"], true);
+  EXPECT_EQ(s["episodes"], 3);
+  EXPECT_DOUBLE_EQ(s["mean_reward"].get<double>(), sum / 3);
+  EXPECT_EQ(s["policy"], "random-init(seed=4)");
+}
+
+TEST(CliTest, RolloutIsDeterministicPerSeed) {
+  auto episodes = [](const std::string& args) {
+    auto lines = JsonLines(DcadaStdout(args).out);
+    lines.pop_back();  // the summary carries wall-clock figures
+    return lines;
+  };
+  const std::string base = "rollout --env mapping --level H2 --stress combined --episodes 2 ";
+  EXPECT_EQ(episodes(base + "--seed 7 --random-policy"),
+            episodes(base + "--seed 7 --random-policy"));
+  EXPECT_NE(episodes(base + "--seed 7 --random-policy"),
+            episodes(base + "--seed 8 --random-policy"));
+  // the zero-action reference differs from the policy
+  EXPECT_NE(episodes(base + "--seed 7 --zero-action"), episodes(base + "--seed 7 --random-policy"));
+}
+
+TEST(CliTest, TableFormatAndOutFile) {
+  const auto out = TempPath("episodes.jsonl");
+  const Result r =
+      DcadaStdout("rollout --episodes 2 --format table --zero-action --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| episode | reward | success | progress | steps |"), std::string::npos);
+  EXPECT_NE(r.out.find("mapping H3 (clean), zero-action"), std::string::npos) << r.out;
+  std::ifstream in(out);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(JsonLines(text.str()).size(), 3U);
+}
+
+TEST(CliTest, BadConfigNamesFileLineFieldAndAllowedValues) {
+  const auto cfg = TempPath("bad.pbtxt");
+  std::ofstream(cfg) << "env: \"mapping\"\nlevel: \"H7\"\n";
+  const Result r = Dcada("describe --config " + cfg.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find(cfg.string() + ":2:1: field 'level': unknown value 'H7'; allowed: H0, H1, "
+                                      "H2, H3"),
+            std::string::npos)
+      << r.out;
+  const Result flag = Dcada("rollout --stress loud");
+  EXPECT_EQ(flag.status, 2);
+  EXPECT_NE(flag.out.find("--stress: unknown value 'loud'; allowed: clean, noise, dropout, delay, "
+                          "combined"),
+            std::string::npos)
+      << flag.out;
+}
+
+TEST(CliTest, WrongCheckpointNamesBothEnvironmentsAndLayouts) {
+  dcada::nn::PolicyArch arch;
+  arch.obs_dim = 73;
+  const auto file = TempPath("warehouse.pb");
+  dcada::config::SaveCheckpoint(
+      file, dcada::nn::Policy::Random(arch, 1),
+      dcada::config::MakeMeta(dcada::sim::EnvKind::kWarehouse, "test", 1, 0));
+  const Result r = Dcada("rollout --env mapping --episodes 1 --checkpoint " + file.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("'warehouse'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'mapping'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warehouse:pos@0+2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mapping:pos@0+2"), std::string::npos) << r.out;
+  // the same checkpoint in its own environment runs
+  const Result ok =
+      DcadaStdout("rollout --env warehouse --episodes 1 --checkpoint " + file.string());
+  EXPECT_EQ(ok.status, 0) << ok.out;
+  EXPECT_NE(ok.out.find("\"policy\":\"checkpoint " + file.string()), std::string::npos) << ok.out;
+  std::filesystem::remove_all(file.parent_path());
+}
+
+TEST(CliTest, HelpListsCommands) {
+  const Result r = Dcada("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("describe"), std::string::npos);
+  EXPECT_NE(r.out.find("rollout"), std::string::npos);
+}
+
+}  // namespace
