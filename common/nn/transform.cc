@@ -9,6 +9,10 @@ namespace {
 
 using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXf>;
 using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
+using MatrixMap = Eigen::Map<Eigen::MatrixXf>;
+using VectorMap = Eigen::Map<Eigen::VectorXf>;
+using LatentVector = Eigen::Matrix<float, Transform::kLatent, 1>;
+using HiddenVector = Eigen::Matrix<float, Transform::kHidden, 1>;
 
 int CheckedObsDim(int obs_dim) {
   if (obs_dim < 1) {
@@ -21,6 +25,12 @@ int CheckedObsDim(int obs_dim) {
 // AVX-512 max packet trips a false -Wmaybe-uninitialized in GCC 12 (GCC bug 105593).
 void ReluInPlace(Eigen::VectorXf& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = v[i] > 0.0F ? v[i] : 0.0F;
+}
+
+// d ReLU: zero the upstream gradient where the pre-activation was not positive
+template <typename V>
+void ReluBackwardInPlace(const V& pre, V& grad) {
+  for (Eigen::Index i = 0; i < grad.size(); ++i) grad[i] = pre[i] > 0.0F ? grad[i] : 0.0F;
 }
 
 }  // namespace
@@ -84,6 +94,80 @@ void Transform::Apply(const float* obs, float* out) const {
   delta_ = b_d;
   delta_.noalias() += w_d * h_;
   Eigen::Map<Eigen::VectorXf>(out, d) = o + delta_;
+}
+
+void Transform::Backward(const float* obs, const float* d_out, Eigen::VectorXf* grad_phi,
+                         float* d_obs) const {
+  if (grad_phi->size() != phi_.size()) {
+    std::string msg = "transform backward: expected grad_phi of size ";
+    msg.append(std::to_string(phi_.size()))
+        .append(" for obs_dim ")
+        .append(std::to_string(obs_dim_))
+        .append(", got ")
+        .append(std::to_string(grad_phi->size()));
+    throw std::invalid_argument(msg);
+  }
+  const Eigen::Index d = obs_dim_;
+  const float* p = phi_.data();
+  const ConstMatrixMap w_e(p, kLatent, d);
+  const ConstVectorMap b_e(p + off_be_, kLatent);
+  const ConstVectorMap g(p + off_g_, kLatent);
+  const ConstVectorMap beta(p + off_beta_, kLatent);
+  const ConstMatrixMap w_h(p + off_wh_, kHidden, kLatent);
+  const ConstVectorMap b_h(p + off_bh_, kHidden);
+  const ConstMatrixMap w_d(p + off_wd_, d, kHidden);
+  const ConstVectorMap o(obs, d);
+  const ConstVectorMap dout(d_out, d);
+  float* gp = grad_phi->data();
+
+  // forward again, as in Apply, keeping the pre-activations and the normalised latent
+  LatentVector pre_z = b_e;
+  pre_z.noalias() += w_e * o;
+  LatentVector centred;
+  for (Eigen::Index i = 0; i < kLatent; ++i) centred[i] = pre_z[i] > 0.0F ? pre_z[i] : 0.0F;
+  const float mean = centred.mean();
+  centred.array() -= mean;
+  const float var = centred.squaredNorm() / static_cast<float>(kLatent);
+  const float std_dev = std::sqrt(var + kLayerNormEps);
+  const LatentVector n = centred.array() / std_dev;
+  const LatentVector z = n.array() * g.array() + beta.array();
+  HiddenVector pre_h = b_h;
+  pre_h.noalias() += w_h * z;
+  HiddenVector h;
+  for (Eigen::Index i = 0; i < kHidden; ++i) h[i] = pre_h[i] > 0.0F ? pre_h[i] : 0.0F;
+
+  // decoder and residual: d b_d = d_out, d W_d = d_out h^T
+  VectorMap(gp + off_bd_, d) += dout;
+  MatrixMap(gp + off_wd_, d, kHidden).noalias() += dout * h.transpose();
+
+  // hidden layer
+  HiddenVector dh;
+  dh.noalias() = w_d.transpose() * dout;
+  ReluBackwardInPlace(pre_h, dh);
+  VectorMap(gp + off_bh_, kHidden) += dh;
+  MatrixMap(gp + off_wh_, kHidden, kLatent).noalias() += dh * z.transpose();
+
+  // layer norm: gain and bias, then through the normalisation
+  LatentVector dz;
+  dz.noalias() = w_h.transpose() * dh;
+  VectorMap(gp + off_g_, kLatent) += dz.cwiseProduct(n);
+  VectorMap(gp + off_beta_, kLatent) += dz;
+  const LatentVector dn = dz.cwiseProduct(g);
+  const float mean_dn = dn.mean();
+  const float mean_dn_n = dn.dot(n) / static_cast<float>(kLatent);
+  LatentVector dz_pre = (dn.array() - mean_dn - n.array() * mean_dn_n) / std_dev;
+
+  // encoder
+  ReluBackwardInPlace(pre_z, dz_pre);
+  VectorMap(gp + off_be_, kLatent) += dz_pre;
+  MatrixMap(gp, kLatent, d).noalias() += dz_pre * o.transpose();
+
+  // input: the residual path plus the encoder; written last, so d_obs may alias obs or d_out
+  if (d_obs != nullptr) {
+    VectorMap d_o(d_obs, d);
+    d_o = dout;
+    d_o.noalias() += w_e.transpose() * dz_pre;
+  }
 }
 
 }  // namespace dcada::nn

@@ -38,6 +38,15 @@ class Transform {
   /// same buffer as `obs` (in place) but must not otherwise overlap it.
   void Apply(const float* obs, float* out) const;
 
+  /// Back-propagation through g_phi for one observation: given d_out = d loss / d o_hat (length
+  /// obs_dim), ADDS d loss / d phi to `grad_phi` (size num_params(), the layout of params();
+  /// std::invalid_argument otherwise) and, unless `d_obs` is nullptr, writes d loss / d obs
+  /// (length obs_dim) to it. Recomputes the forward pass of Apply; allocation-free. The gradient
+  /// of ReLU at 0 is 0 (so at phi = 0 only b_d gets a gradient). `d_obs` may be the same buffer
+  /// as `obs` or `d_out` but must not otherwise overlap them.
+  void Backward(const float* obs, const float* d_out, Eigen::VectorXf* grad_phi,
+                float* d_obs = nullptr) const;
+
  private:
   int obs_dim_;
   // offsets of the blocks of phi_, in layout order

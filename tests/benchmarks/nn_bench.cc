@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/nn/mlp.h"
 #include "common/nn/policy.h"
 #include "common/nn/transform.h"
 
@@ -82,6 +83,53 @@ void BM_JointStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_JointStep)->Arg(73);
+
+// one training pass of the policy-shaped MLP {73, 256, 256, 4}: batched forward with cache,
+// then backward into the flat gradient and dx; samples/s counts the batch columns
+void BM_MlpForwardBackward(benchmark::State& state) {
+  const Eigen::Index batch = state.range(0);
+  Mlp mlp({73, 256, 256, 4});
+  core::Rng rng(5, core::Stream::kPolicyInit);
+  mlp.InitGlorot(rng, 1.0F);
+  Eigen::MatrixXf x(73, batch);
+  Eigen::MatrixXf dy(4, batch);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  for (Eigen::Index i = 0; i < dy.size(); ++i) dy.data()[i] = static_cast<float>(rng.Normal());
+  MlpCache cache;
+  Eigen::MatrixXf y;
+  Eigen::MatrixXf dx;
+  Eigen::VectorXf grad = Eigen::VectorXf::Zero(mlp.num_params());
+  for (auto _ : state) {
+    mlp.Forward(x, &cache, &y);
+    grad.setZero();
+    mlp.Backward(cache, dy, &grad, &dx);
+    benchmark::DoNotOptimize(grad.data());
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(batch), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_MlpForwardBackward)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+// the gradient of one observation's loss w.r.t. phi (and the observation), as local fine-tuning
+// accumulates it step by step
+void BM_TransformBackward(benchmark::State& state) {
+  const int obs_dim = static_cast<int>(state.range(0));
+  const Transform transform = PerturbedTransform(obs_dim, 0);
+  core::Rng rng(6);
+  const std::vector<float> obs = RandomObs(rng, obs_dim);
+  const std::vector<float> d_out = RandomObs(rng, obs_dim);
+  std::vector<float> d_obs(obs.size());
+  Eigen::VectorXf grad = Eigen::VectorXf::Zero(transform.num_params());
+  for (auto _ : state) {
+    transform.Backward(obs.data(), d_out.data(), &grad, d_obs.data());
+    benchmark::DoNotOptimize(grad.data());
+    benchmark::DoNotOptimize(d_obs.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_TransformBackward)->Arg(73);
 
 }  // namespace
 }  // namespace dcada::nn

@@ -5,3 +5,7 @@ dcada_add_test(nn_transform_test LABEL unit SOURCES transform_test.cc LIBS dcada
 if(NOT DCADA_SANITIZE)
   dcada_add_test(nn_alloc_test LABEL unit SOURCES alloc_test.cc LIBS dcada::nn)
 endif()
+dcada_add_test(nn_mlp_test LABEL unit SOURCES mlp_test.cc LIBS dcada::nn)
+dcada_add_test(nn_tanh_gaussian_test LABEL unit SOURCES tanh_gaussian_test.cc LIBS dcada::nn)
+dcada_add_test(nn_adam_test LABEL unit SOURCES adam_test.cc LIBS dcada::nn)
+dcada_add_test(nn_transform_backward_test LABEL unit SOURCES transform_backward_test.cc LIBS dcada::nn)
