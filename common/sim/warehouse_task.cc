@@ -1,6 +1,8 @@
 // warehouse logistics: fixed shelving, random packages, two drop-off zones near opposing sides
 #include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "common/sim/task.h"
 
@@ -92,9 +94,17 @@ class WarehouseTask final : public Task {
   }
 
   void Extra(const WorldState& s, int i, float* out) const override {
+    // goal summary: the robot's current target (the nearest pending package, or the nearest
+    // drop-off zone while carrying) relative to the robot, in the robot's frame (as its
+    // commands), over the world size; 0 when no package is left
     const auto& robot = s.robots[static_cast<std::size_t>(i)];
     Vec2 goal{0.0, 0.0};
-    if (robot.carrying >= 0) goal = (NearestZone(robot.pos) - robot.pos) * (1.0 / p_.world_size);
+    if (const std::optional<Vec2> target = CurrentTarget(s, robot)) {
+      const Vec2 rel = (*target - robot.pos) * (1.0 / p_.world_size);
+      const double c = std::cos(robot.heading);
+      const double sn = std::sin(robot.heading);
+      goal = {c * rel.x + sn * rel.y, -sn * rel.x + c * rel.y};
+    }
     out[0] = robot.carrying >= 0 ? 1.0F : 0.0F;
     out[1] = static_cast<float>(goal.x);
     out[2] = static_cast<float>(goal.y);
@@ -128,15 +138,20 @@ class WarehouseTask final : public Task {
     }
     return best;
   }
-  // distance to the nearest relevant target: a pending package, or a zone when carrying
-  double TargetDistance(const WorldState& s, const RobotState& robot) const {
-    if (robot.carrying >= 0) return Distance(robot.pos, NearestZone(robot.pos));
-    double best = kShapingOffset;  // no pending package: the term contributes nothing
+  // the nearest relevant target: a pending package, or a drop-off zone when carrying
+  std::optional<Vec2> CurrentTarget(const WorldState& s, const RobotState& robot) const {
+    if (robot.carrying >= 0) return NearestZone(robot.pos);
+    std::optional<Vec2> best;
     for (const Target& t : s.targets) {
-      if (t.kind == TargetKind::kPackage && t.active)
-        best = std::min(best, Distance(robot.pos, t.pos));
+      if (t.kind != TargetKind::kPackage || !t.active) continue;
+      if (!best || Distance(robot.pos, t.pos) < Distance(robot.pos, *best)) best = t.pos;
     }
     return best;
+  }
+  // distance for the shaping term; with no pending package the term contributes nothing
+  double TargetDistance(const WorldState& s, const RobotState& robot) const {
+    const std::optional<Vec2> t = CurrentTarget(s, robot);
+    return t ? Distance(robot.pos, *t) : kShapingOffset;
   }
 
   CommonParams common_;

@@ -86,7 +86,11 @@ void World::Move(const JointAction& actions, WorldState* s) const {
     auto& robot = s->robots[i];
     const double ax = std::clamp(static_cast<double>(actions[i][0]), -1.0, 1.0);
     const double ay = std::clamp(static_cast<double>(actions[i][1]), -1.0, 1.0);
-    const Vec2 v{ax * c.max_speed, ay * c.max_speed};
+    // the command is a velocity in the robot's own frame (x forward, y left), like the sensors;
+    // the robot then faces the direction it moves in (it turns even when the move is rejected)
+    const double ch = std::cos(robot.heading);
+    const double sh = std::sin(robot.heading);
+    const Vec2 v{(ch * ax - sh * ay) * c.max_speed, (sh * ax + ch * ay) * c.max_speed};
     if (v.SquaredNorm() > 1e-12) robot.heading = std::atan2(v.y, v.x);
     // positions are clipped to the world; a move into an obstacle is rejected
     Vec2 next = robot.pos + v * c.dt;

@@ -115,7 +115,7 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   auto& m = mapping.mapping;
   m.world_size = 20;
   m.cell_size = 0.5;
-  m.sensing_radius = 2.0;
+  m.sensing_radius = 1.5;
   m.obstacles = {{6, 10, 1.0},    {14, 10, 1.0}, {10, 4.5, 1.0},
                  {10, 15.5, 1.0}, {4, 16, 0.8},  {16, 4, 0.8}};
   m.spawn_spacing = 1.5;

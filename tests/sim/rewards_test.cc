@@ -98,6 +98,35 @@ TEST(WarehouseRewardTest, NoPendingPackageContributesNoShaping) {
   EXPECT_NEAR(task->Update(s.counters, &s), -0.1, 1e-12);
 }
 
+TEST(WarehouseRewardTest, GoalSummaryIsTheCurrentTargetInTheRobotFrame) {
+  auto task = MakeWarehouseTask(Common(), Warehouse());
+  WorldState s = Base();
+  s.t = 100;
+  s.targets = {Package(12.0, 10.0), Package(4.0, 7.0)};
+  s.robots[0].heading = 1.5707963267948966;  // facing +y: a target at +x is to the right
+  float extra[5];
+  task->Extra(s, 0, extra);
+  EXPECT_EQ(extra[0], 0.0F);  // not carrying
+  EXPECT_NEAR(extra[1], 0.0F, 1e-7);
+  EXPECT_NEAR(extra[2], -2.0F / 20.0F, 1e-7);  // 2 units to the right = -y in the robot frame
+  EXPECT_EQ(extra[3], 0.0F);
+  EXPECT_FLOAT_EQ(extra[4], 0.8F);
+  // carrying: the nearest zone (1.5, 10), 8.5 behind a robot facing +x
+  s.robots[0].heading = 0.0;
+  s.robots[0].carrying = 0;
+  s.targets[0].active = false;
+  task->Extra(s, 0, extra);
+  EXPECT_EQ(extra[0], 1.0F);
+  EXPECT_NEAR(extra[1], -8.5F / 20.0F, 1e-7);
+  EXPECT_NEAR(extra[2], 0.0F, 1e-7);
+  // no pending package and not carrying: no goal
+  s.robots[0].carrying = -1;
+  s.targets[1].active = false;
+  task->Extra(s, 0, extra);
+  EXPECT_EQ(extra[1], 0.0F);
+  EXPECT_EQ(extra[2], 0.0F);
+}
+
 SearchRescueParams Rescue() {
   SearchRescueParams p;
   p.world_size = 30.0;

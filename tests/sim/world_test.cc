@@ -143,12 +143,14 @@ TEST(WorldTest, SuccessEndsTheEpisodeOnTheStepItIsMet) {
   WorldState sn, se;
   wn.Reset(3, &sn);
   we.Reset(3, &se);
-  // the robots head outwards from the start formation, diagonally
+  // the robots drive straight ahead, outwards from the start formation along the diagonals
+  for (WorldState* s : {&sn, &se}) {
+    for (int i = 0; i < kNumRobots; ++i) {
+      s->robots[static_cast<std::size_t>(i)].heading = -2.356194 + 1.570796 * i;
+    }
+  }
   JointAction a{};
-  a[0] = {-1.0F, -1.0F};
-  a[1] = {1.0F, -1.0F};
-  a[2] = {-1.0F, 1.0F};
-  a[3] = {1.0F, 1.0F};
+  a.fill({1.0F, 0.0F});
   int first = -1;
   for (int t = 1; t <= 500; ++t) {
     wn.Step(a, &sn);
@@ -176,19 +178,29 @@ TEST(WorldTest, MoveIntoObstacleIsRejected) {
   // the pillar at (6, 10) radius 1; robot radius 0.25: standing at x = 4.7 is free, x = 4.8
   // would overlap
   s.robots[0].pos = {4.7, 10.0};
+  s.robots[0].heading = 0.0;  // facing +x: the body-frame command (1, 0) moves along +x
   JointAction a{};
   a[0] = {1.0F, 0.0F};
   w.Step(a, &s);
   EXPECT_EQ(s.robots[0].pos, (Vec2{4.7, 10.0}));
   EXPECT_EQ(s.robots[0].vel, (Vec2{0.0, 0.0}));
   EXPECT_EQ(s.counters.rejected_moves, 1);
-  // a free move goes through with velocity = action * max_speed
+  // the rejected move still turned the robot to its direction of motion (+x)
+  EXPECT_EQ(s.robots[0].heading, 0.0);
+  // a free move goes through with velocity = R(heading) * action * max_speed: (-1, 0.5) in the
+  // frame of a robot facing +x is (-1, 0.5) in the world; the robot then faces that way
   a[0] = {-1.0F, 0.5F};
   w.Step(a, &s);
   EXPECT_NEAR(s.robots[0].pos.x, 4.6, 1e-12);
   EXPECT_NEAR(s.robots[0].pos.y, 10.05, 1e-12);
   EXPECT_NEAR(s.robots[0].vel.x, -1.0, 1e-9);
+  EXPECT_NEAR(s.robots[0].heading, std::atan2(0.5, -1.0), 1e-12);
   EXPECT_EQ(s.counters.rejected_moves, 1);
+  // now facing (-1, 0.5): the command "straight ahead" keeps that direction
+  a[0] = {1.0F, 0.0F};
+  w.Step(a, &s);
+  EXPECT_NEAR(s.robots[0].pos.x, 4.6 - 0.1 / std::sqrt(1.25), 1e-9);
+  EXPECT_NEAR(s.robots[0].pos.y, 10.05 + 0.05 / std::sqrt(1.25), 1e-9);
 }
 
 TEST(WorldTest, PositionsAndActionsAreClipped) {
@@ -196,6 +208,7 @@ TEST(WorldTest, PositionsAndActionsAreClipped) {
   WorldState s;
   w.Reset(1, &s);
   s.robots[1].pos = {19.7, 0.3};
+  s.robots[1].heading = 0.0;
   JointAction a{};
   a[1] = {5.0F, -5.0F};  // clipped to (1, -1)
   w.Step(a, &s);
@@ -211,18 +224,21 @@ TEST(WorldTest, CollisionEventsCountContactOnsets) {
   s.robots[1].pos = {3.6, 3.0};
   s.robots[2].pos = {17.0, 3.0};
   s.robots[3].pos = {3.0, 17.0};
-  JointAction a{};
-  a[1] = {-1.0F, 0.0F};  // 0.6 -> 0.5: not closer than 0.5 yet
-  w.Step(a, &s);
+  for (auto& r : s.robots) r.heading = 0.0;
+  s.robots[1].heading = 3.141592653589793;  // robot 1 faces robot 0
+  JointAction forward{}, backward{};
+  forward[1] = {1.0F, 0.0F};
+  backward[1] = {-1.0F, 0.0F};  // reversing keeps a robot facing the other way round
+  w.Step(forward, &s);          // 0.6 -> 0.5: not closer than 0.5 yet
   EXPECT_EQ(s.counters.collisions, 0);
-  w.Step(a, &s);  // 0.4: contact begins
+  w.Step(forward, &s);  // 0.4: contact begins
   EXPECT_EQ(s.counters.collisions, 1);
   w.Step(JointAction{}, &s);  // staying in contact is one event
   EXPECT_EQ(s.counters.collisions, 1);
-  a[1] = {1.0F, 0.0F};
-  w.Step(a, &s);  // 0.5: apart
-  a[1] = {-1.0F, 0.0F};
-  w.Step(a, &s);  // 0.4 again: a new event
+  w.Step(backward, &s);  // 0.5: apart (robot 1 now faces away from robot 0)
+  EXPECT_NEAR(s.robots[1].pos.x, 3.5, 1e-9);
+  w.Step(backward, &s);  // backwards again: towards robot 0, 0.4: a new event
+  EXPECT_NEAR(s.robots[1].pos.x, 3.4, 1e-9);
   EXPECT_EQ(s.counters.collisions, 2);
 }
 
