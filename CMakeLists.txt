@@ -40,6 +40,10 @@ endif()
 target_compile_definitions(dcada_options INTERFACE EIGEN_MPL2_ONLY)
 
 add_subdirectory(common)
+# the three state machines of the distributed runtime (libraries; executables come with DDS)
+add_subdirectory(sim_server)
+add_subdirectory(robot_agent)
+add_subdirectory(coordinator)
 
 if(DCADA_BUILD_TESTS)
   enable_testing()

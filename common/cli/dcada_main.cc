@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "common/cli/commands.h"
+#include "common/core/build_info.h"
 
 int main(int argc, char** argv) {
   using namespace dcada::cli;
@@ -40,7 +41,82 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"jsonl", "table"}));
   rollout_cmd->add_option("--out", rollout.out_file, "also write the JSON lines to this file");
 
+  PretrainOptions pretrain;
+  auto* pretrain_cmd = app.add_subcommand(
+      "pretrain", "A2C pretraining of the shared policy under H0; writes a checkpoint");
+  pretrain_cmd->add_option("--env", pretrain.env, "warehouse, search_rescue or mapping")
+      ->required();
+  pretrain_cmd->add_option("--out", pretrain.out, "checkpoint file to write")->required();
+  pretrain_cmd->add_option("--steps", pretrain.steps, "joint environment steps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  pretrain_cmd->add_option("--seed", pretrain.seed, "training seed")->capture_default_str();
+  pretrain_cmd->add_option("--level", pretrain.level, "sensor level to train under")
+      ->capture_default_str();
+  pretrain_cmd->add_option("--curve", pretrain.curve,
+                           "training-curve CSV (default: <out>.curve.csv)");
+  pretrain_cmd->add_option("--envs", pretrain.num_envs, "parallel episodes")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  pretrain_cmd->add_option("--n-steps", pretrain.n_steps, "steps per env between updates")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  pretrain_cmd->add_option("--lr", pretrain.learning_rate, "policy learning rate (Adam)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  pretrain_cmd->add_option("--entropy-coef", pretrain.entropy_coef, "entropy regularisation")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--threads", pretrain.threads, "worker threads (results do not depend on it)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--eval-episodes", pretrain.eval_episodes, "episodes of the final evaluation")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  pretrain_cmd->add_option("--eval-seed", pretrain.eval_seed, "run seed of the final evaluation")
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--eval-every", pretrain.eval_every,
+                   "steps between validations of the deterministic policy; the best is saved")
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--validation-episodes", pretrain.validation_episodes, "episodes per validation")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--validation-seed", pretrain.validation_seed,
+                   "run seed of the validation episodes")
+      ->capture_default_str();
+  pretrain_cmd
+      ->add_option("--progress-seconds", pretrain.progress_seconds,
+                   "seconds between progress lines")
+      ->capture_default_str();
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand(
+      "run",
+      "one budgeted experiment in this process; writes summary.json, episodes.jsonl and "
+      "metadata.json");
+  AddExperimentFlags(run_cmd, &run.experiment, /*with_seed=*/true);
+  run_cmd->add_option("--method", run.method,
+                      "method: dcada, shared, obs_norm, random_perturb or local_ft");
+  run_cmd->add_option("--ablation", run.ablation,
+                      "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
+  run_cmd->add_option("--budget", run.budget, "joint environment steps of the run");
+  run_cmd->add_option("--checkpoint", run.checkpoint,
+                      "policy checkpoint (default: the shipped checkpoint of the environment, or "
+                      "the policy initialised from --seed when there is none)");
+  run_cmd->add_option("--out", run.out, "result directory")->required();
+  run_cmd
+      ->add_option("--progress-seconds", run.progress_seconds,
+                   "seconds between progress lines on stderr (0: none)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
+  pretrain.command_line = dcada::core::JoinCommandLine(argc, argv);
+  run.command_line = pretrain.command_line;
 
   auto logger = spdlog::stderr_color_mt("dcada");
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -50,6 +126,8 @@ int main(int argc, char** argv) {
   try {
     if (describe_cmd->parsed()) return RunDescribe(describe, std::cout);
     if (rollout_cmd->parsed()) return RunRollout(rollout, std::cout);
+    if (pretrain_cmd->parsed()) return RunPretrain(pretrain, std::cout);
+    if (run_cmd->parsed()) return RunRun(run, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "dcada: error: " << e.what() << "\n";
     return 2;

@@ -11,6 +11,7 @@
 #include "common/core/atomic_file.h"
 #include "common/core/rng.h"
 #include "common/eval/episode.h"
+#include "common/eval/summary.h"
 #include "common/sim/world.h"
 
 namespace dcada::cli {
@@ -26,22 +27,6 @@ nlohmann::ordered_json EpisodeJson(const eval::EpisodeRecord& r) {
   j["steps"] = r.steps;
   for (const auto& [name, value] : r.counters) j[name] = value;
   return j;
-}
-
-struct Stats {
-  double mean = 0.0;
-  double std = 0.0;
-};
-Stats MeanStd(const std::vector<double>& v) {
-  Stats s;
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x / static_cast<double>(v.size());
-  if (v.size() > 1) {
-    double ss = 0.0;
-    for (double x : v) ss += (x - s.mean) * (x - s.mean);
-    s.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  }
-  return s;
 }
 
 std::string Fixed(double v, int digits) {
@@ -77,13 +62,11 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   std::vector<eval::EpisodeRecord> records;
   std::string lines;
   const auto start = std::chrono::steady_clock::now();
-  long long total_steps = 0;
   for (int e = 0; e < opts.episodes; ++e) {
     const auto index = static_cast<std::uint64_t>(e);
     eval::EpisodeRecord rec =
         eval::RunEpisode(world, core::EpisodeSeed(exp.seed, index), *controller, &state);
     rec.episode = index;
-    total_steps += rec.steps;
     const std::string line = EpisodeJson(rec).dump();
     lines += line + "\n";
     if (opts.format == "jsonl") out << line << "\n" << std::flush;
@@ -93,16 +76,9 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // summary across episodes
-  std::vector<double> rewards, progress, steps;
-  double successes = 0.0;
-  for (const auto& r : records) {
-    rewards.push_back(r.reward);
-    progress.push_back(r.progress);
-    steps.push_back(r.steps);
-    successes += r.success ? 1.0 : 0.0;
-  }
-  const Stats rw = MeanStd(rewards);
-  const Stats pg = MeanStd(progress);
+  const eval::EpisodeSummary sum = eval::Summarize(records);
+  const eval::MeanStd rw = sum.reward;
+  const eval::MeanStd pg = sum.progress;
   nlohmann::ordered_json summary;
   summary["summary"] = true;
   summary["env"] = std::string(sim::EnvName(exp.env.kind));
@@ -113,12 +89,12 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   summary["episodes"] = opts.episodes;
   summary["mean_reward"] = rw.mean;
   summary["std_reward"] = rw.std;
-  summary["success_rate"] = successes / opts.episodes;
+  summary["success_rate"] = sum.success_rate;
   summary["mean_progress"] = pg.mean;
   summary["std_progress"] = pg.std;
-  summary["mean_steps"] = MeanStd(steps).mean;
+  summary["mean_steps"] = sum.mean_steps;
   summary["wall_seconds"] = seconds;
-  summary["steps_per_second"] = seconds > 0 ? static_cast<double>(total_steps) / seconds : 0.0;
+  summary["steps_per_second"] = seconds > 0 ? static_cast<double>(sum.total_steps) / seconds : 0.0;
   lines += summary.dump() + "\n";
   if (!opts.out_file.empty()) core::WriteFileAtomic(opts.out_file, lines);
 
@@ -134,9 +110,9 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   out << "\n"
       << sim::EnvName(exp.env.kind) << " " << exp.level << " (" << exp.stress.name << "), "
       << source.description << ": reward " << Fixed(rw.mean, 1) << " ± " << Fixed(rw.std, 1)
-      << ", success " << Fixed(100.0 * successes / opts.episodes, 0) << "%, progress "
-      << Fixed(pg.mean, 3) << " ± " << Fixed(pg.std, 3) << ", "
-      << Fixed(summary["steps_per_second"].get<double>(), 0) << " joint steps/s\n";
+      << ", success " << Fixed(100.0 * sum.success_rate, 0) << "%, progress " << Fixed(pg.mean, 3)
+      << " ± " << Fixed(pg.std, 3) << ", " << Fixed(summary["steps_per_second"].get<double>(), 0)
+      << " joint steps/s\n";
   return 0;
 }
 

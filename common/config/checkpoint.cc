@@ -4,14 +4,13 @@
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/core/atomic_file.h"
+#include "common/core/build_info.h"
 #include "common/schema/checkpoint.pb.h"
 
 namespace dcada::config {
@@ -107,12 +106,8 @@ CheckpointMeta MakeMeta(sim::EnvKind env, std::string command, std::uint64_t see
   meta.command = std::move(command);
   meta.seed = seed;
   meta.steps = steps;
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
-  meta.created_utc = text;
+  meta.created_utc = core::UtcNow();
+  meta.git_revision = core::GitRevision();
   return meta;
 }
 

@@ -3,59 +3,18 @@
 // counts calls; it is not built under sanitizers, which interpose them themselves
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
 #include <cstddef>
 #include <cstdlib>
 #include <vector>
 
 #include "common/nn/policy.h"
 #include "common/nn/transform.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-
-void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-
-void* realloc(void* ptr, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(ptr, size);
-}
-
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
-  void* ptr = __libc_memalign(alignment, size);
-  if (ptr == nullptr) return ENOMEM;
-  *out = ptr;
-  return 0;
-}
-}
+#include "tests/support/allocation_counter.h"
 
 namespace dcada::nn {
 namespace {
 
-long Allocations() { return g_allocations.load(std::memory_order_relaxed); }
+using dcada::test::Allocations;
 
 TEST(AllocationTest, CounterSeesAllocations) {
   // the probe itself must work, or the test below would pass vacuously

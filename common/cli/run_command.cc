@@ -1,0 +1,54 @@
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <stdexcept>
+
+#include "common/cli/commands.h"
+#include "common/cli/policy_source.h"
+#include "common/runtime/results.h"
+#include "common/runtime/run_experiment.h"
+#include "common/sim/params.h"
+
+namespace dcada::cli {
+
+int RunRun(const RunOptions& opts, std::ostream& out) {
+  if (opts.out.empty()) throw std::invalid_argument("--out: a result directory is required");
+  config::Overrides overrides = opts.experiment.ToOverrides();
+  if (!opts.method.empty()) overrides.method = opts.method;
+  if (!opts.ablation.empty()) overrides.ablation = opts.ablation;
+  if (opts.budget) overrides.budget = *opts.budget;
+  if (!opts.checkpoint.empty()) overrides.checkpoint = opts.checkpoint;
+  const config::Experiment exp = config::LoadExperiment(opts.experiment.ConfigPath(), overrides);
+  const PolicySource source =
+      ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.checkpoint.empty());
+  spdlog::info("run: {} {} {} {} ({}) seed {} budget {} with {} -> {}", sim::EnvName(exp.env.kind),
+               exp.level, exp.method.name, exp.method.ablation, exp.stress.name, exp.seed,
+               exp.budget, source.description, opts.out);
+
+  // progress on stderr at most every progress_seconds, with an ETA from the steps so far
+  runtime::RunCallbacks callbacks;
+  double next_report = opts.progress_seconds;
+  if (opts.progress_seconds > 0.0) {
+    callbacks.on_progress = [&](const runtime::RunProgress& p) {
+      if (p.wall_seconds < next_report) return;
+      next_report = p.wall_seconds + opts.progress_seconds;
+      const double rate = static_cast<double>(p.steps_used) / p.wall_seconds;
+      const double eta = rate > 0.0 ? static_cast<double>(p.budget - p.steps_used) / rate : 0.0;
+      spdlog::info("run: {}/{} steps, {} nominal episodes, {:.0f} steps/s, ETA {:.0f} s",
+                   p.steps_used, p.budget, p.nominal_episodes, rate, eta);
+    };
+  }
+  runtime::RunInfo info;
+  info.command_line = opts.command_line;
+  info.policy_source = source.description;
+  const runtime::RunSummary summary =
+      runtime::RunExperiment(exp, *source.policy, opts.out, callbacks, info);
+  spdlog::info("run: {} nominal episodes in {:.1f} s ({:.0f} steps/s); results in {}",
+               summary.episodes, summary.wall_seconds, summary.steps_per_second, opts.out);
+  out << nlohmann::ordered_json::parse(runtime::SummaryJson(summary)).dump() << "\n";
+  return 0;
+}
+
+}  // namespace dcada::cli

@@ -1,0 +1,3 @@
+add_library(dcada_train a2c_trainer.cc chunk_pool.cc gae.cc)
+add_library(dcada::train ALIAS dcada_train)
+target_link_libraries(dcada_train PUBLIC dcada::sim dcada::nn Threads::Threads)

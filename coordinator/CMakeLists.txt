@@ -1,0 +1,4 @@
+# the coordinator state machine: schedule, budget, accept/reject; sees only rollout reports
+add_library(dcada_coordinator_lib coordinator.cc)
+add_library(dcada::coordinator_lib ALIAS dcada_coordinator_lib)
+target_link_libraries(dcada_coordinator_lib PUBLIC dcada::core dcada::config dcada::protocol)

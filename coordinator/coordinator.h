@@ -1,0 +1,111 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/config/experiment.h"
+#include "common/config/method_params.h"
+#include "common/protocol/messages.h"
+#include "coordinator/run_log.h"
+
+namespace dcada::coord {
+
+/// What the coordinator needs: the run seed, the budget, the horizon and the method.
+struct CoordinatorConfig {
+  std::uint64_t run_seed = 0;
+  std::uint64_t budget = 0;  ///< joint environment steps
+  int horizon = 0;           ///< T
+  config::MethodParams method;
+
+  static CoordinatorConfig From(const config::Experiment& experiment);
+};
+
+/// What the coordinator dropped.
+struct CoordinatorStats {
+  std::uint64_t dropped_unexpected = 0;  ///< a report for no pending rollout, or after the run
+  std::uint64_t dropped_malformed = 0;   ///< steps outside [0, max_steps], or cut but not done
+  std::uint64_t dropped() const { return dropped_unexpected + dropped_malformed; }
+};
+
+/// Tc = round(fraction * T), at least 1.
+int ShortRolloutSteps(int horizon, double fraction);
+
+/// The coordinator as a message-driven state machine (no I/O, no clock, no threads). It owns
+/// the schedule (nominal episodes, adaptation rounds, which robot and candidate each rollout is
+/// for, episode seeds), the budget and the accept/reject decision. It receives nothing but
+/// RolloutReports (scalars): every other message type is rejected at compile time, so it can
+/// never see an observation, an action, a parameter vector or a gradient. It sends team
+/// messages (announcements, scalar returns, decisions, events) and RolloutStarts.
+class Coordinator {
+ public:
+  /// Throws std::invalid_argument for an unknown method or unusable hyperparameters.
+  explicit Coordinator(const CoordinatorConfig& config);
+
+  /// Begins the run: RunStart on the team channel, then the first rollout (or RunEnd when the
+  /// budget is 0).
+  void Start(protocol::Outbox* out);
+  /// The simulator's report of the pending rollout; anything else is counted and dropped.
+  void Handle(const protocol::RolloutReport& report, protocol::Outbox* out);
+  /// No other message type can be handed to the coordinator.
+  template <class T>
+  void Handle(const T&, protocol::Outbox*) = delete;
+
+  /// The budget is spent and RunEnd was sent.
+  bool finished() const { return finished_; }
+  const RunLog& log() const { return log_; }
+  const CoordinatorStats& stats() const { return stats_; }
+  /// Tc of this run's evaluation and gradient rollouts.
+  int short_rollout_steps() const { return tc_; }
+
+ private:
+  enum class Schedule { kNominalOnly, kDcAda, kRandomPerturb, kLocalFt };
+
+  struct Pending {
+    std::uint32_t rollout_id = 0;
+    protocol::Purpose purpose = protocol::Purpose::kNominal;
+    std::int32_t robot = protocol::kNone;
+    std::int32_t candidate = protocol::kNone;
+    std::uint32_t round = 0;
+    std::uint32_t repeat = 0;
+    std::uint64_t seed = 0;
+    std::int32_t length = 0;     ///< the rollout's nominal length (T or Tc)
+    std::int32_t max_steps = 0;  ///< its length cut to the remaining budget
+  };
+
+  void Launch(const Pending& rollout, std::int32_t prefix_steps, protocol::Outbox* out);
+  void LaunchNominal(protocol::Outbox* out);
+  void AfterNominal(const RolloutRecord& rec, protocol::Outbox* out);
+  void StartDecision(protocol::Outbox* out);
+  void LaunchEvaluation(protocol::Outbox* out);
+  void AfterEvaluation(const RolloutRecord& rec, protocol::Outbox* out);
+  void Decide(protocol::Outbox* out);
+  void Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
+                 protocol::Outbox* out);
+  void SendEvent(protocol::EventKind kind, std::int32_t robot, std::uint32_t round,
+                 std::int32_t count, protocol::Outbox* out);
+  void Finish(protocol::Outbox* out);
+  std::uint64_t EvaluationSeed(std::int32_t candidate, std::uint32_t repeat) const;
+
+  CoordinatorConfig config_;
+  Schedule schedule_;
+  int tc_;
+  int interval_;    // K
+  int candidates_;  // M
+  int eval_seeds_;  // S
+  double gamma_;
+  bool started_ = false;
+  bool finished_ = false;
+  bool pending_active_ = false;
+  Pending pending_;
+  std::uint32_t next_rollout_id_ = 0;
+  std::uint32_t next_seq_ = 0;
+  // the current DC-Ada decision
+  std::uint32_t round_ = 0;
+  std::int32_t decision_robot_ = 0;
+  int eval_slot_ = 0;                // (candidate + 1) * S + repeat
+  std::vector<double> return_sums_;  // per candidate + 1 (0: baseline)
+  RunLog log_;
+  CoordinatorStats stats_;
+};
+
+}  // namespace dcada::coord

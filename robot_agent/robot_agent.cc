@@ -1,0 +1,330 @@
+#include "robot_agent/robot_agent.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "common/nn/tanh_gaussian.h"
+
+namespace dcada::robot {
+namespace {
+
+bool UsesTransform(const config::MethodParams& m) {
+  return m.name == "dcada" || m.name == "random_perturb" || m.name == "local_ft";
+}
+
+}  // namespace
+
+std::uint64_t RobotStats::dropped() const {
+  return dropped_wrong_robot + dropped_stale + dropped_duplicate_team + dropped_malformed +
+         dropped_idle;
+}
+
+RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
+    : config_(config),
+      policy_(policy),
+      uses_transform_(UsesTransform(config.method)),
+      candidates_(config.method.name == "dcada" ? config.method.candidates : 0),
+      sigma_(static_cast<float>(config.method.sigma)),
+      step_(static_cast<float>(config.method.alpha * config.method.sigma)),
+      transform_(policy.arch().obs_dim),
+      candidate_(policy.arch().obs_dim),
+      normalizer_(policy.arch().obs_dim),
+      perturb_rng_(config.run_seed, core::Stream::kPerturb,
+                   static_cast<std::uint64_t>(config.robot)),
+      action_rng_(config.run_seed, core::Stream::kAction, static_cast<std::uint64_t>(config.robot)),
+      input_(static_cast<std::size_t>(policy.arch().obs_dim)),
+      hat_(static_cast<std::size_t>(policy.arch().obs_dim)) {
+  if (config.robot < 0 || config.robot >= protocol::kNumRobots) {
+    std::string msg = "robot index ";
+    msg.append(std::to_string(config.robot)).append(" is outside [0, 4)");
+    throw std::invalid_argument(msg);
+  }
+  if (policy.arch().obs_dim > protocol::kMaxObsDim) {
+    throw std::invalid_argument("policy obs_dim exceeds protocol::kMaxObsDim");
+  }
+  const Eigen::Index p = transform_.num_params();
+  noise_ = Eigen::MatrixXf::Zero(p, std::max(candidates_, 0));
+  scratch_noise_ = Eigen::VectorXf::Zero(p);
+  delta_ = Eigen::VectorXf::Zero(p);
+  if (config.method.name == "local_ft") {
+    FineTuneParams ft;
+    ft.learning_rate = static_cast<float>(config.method.learning_rate);
+    ft.grad_clip = static_cast<float>(config.method.grad_clip);
+    ft.entropy_coef = config.method.entropy_coef;
+    ft.grad_steps = config.method.grad_steps_per_episode;
+    tuner_ = std::make_unique<LocalFineTuner>(policy, transform_.num_params(), ft);
+  }
+}
+
+Eigen::VectorXf RobotAgent::candidate_noise(int m) const {
+  if (!deciding_ || m < 0 || m >= candidates_) return {};
+  return noise_.col(m);
+}
+
+// ---------------------------------------------------------------------------------------------
+// world channel
+
+void RobotAgent::Handle(const protocol::Observation& obs, protocol::Outbox* out) {
+  if (obs.robot != config_.robot) {
+    ++stats_.dropped_wrong_robot;
+    return;
+  }
+  if (!in_run_ && ended_) {
+    ++stats_.dropped_idle;
+    return;
+  }
+  if (obs.dim != policy_.arch().obs_dim) {
+    ++stats_.dropped_malformed;
+    return;
+  }
+  // an observation of a rollout not yet announced waits for its announcement
+  if (!has_rollout_ || obs.rollout_id > rollout_id_) {
+    if (deferred_) ++stats_.dropped_stale;
+    deferred_ = obs;
+    ++stats_.observations_deferred;
+    return;
+  }
+  if (obs.rollout_id < rollout_id_ || obs.step != next_step_) {
+    ++stats_.dropped_stale;
+    return;
+  }
+  Act(obs, out);
+}
+
+void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
+  // own observation -> (normalise) -> g_phi -> frozen policy
+  std::copy(obs.values.begin(), obs.values.begin() + obs.dim, input_.begin());
+  if (config_.method.normalize_obs) {
+    // statistics learn from nominal episodes only, so all rollouts of a decision (or a gradient
+    // rollout and its CRN baseline) see the same normalisation
+    if (purpose_ == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
+    normalizer_.Normalize(input_.data());
+  }
+  const float* x = input_.data();
+  if (uses_transform_) {
+    active_->Apply(x, hat_.data());
+    x = hat_.data();
+  }
+  protocol::Action& action =
+      std::get<protocol::Action>(out->emplace_back(std::in_place_type<protocol::Action>));
+  action.rollout_id = rollout_id_;
+  action.step = obs.step;
+  action.robot = config_.robot;
+  if (purpose_ == protocol::Purpose::kGradient && tuner_ != nullptr) {
+    // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
+    const nn::PolicyOutput po = policy_.Forward(x);
+    const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
+    tuner_->Record(input_.data(), s.u);
+    action.a[0] = s.action[0];
+    action.a[1] = s.action[1];
+  } else {
+    policy_.Act(x, action.a.data());
+  }
+  ++next_step_;
+  ++stats_.actions_sent;
+}
+
+// ---------------------------------------------------------------------------------------------
+// team channel: applied in seq order
+
+void RobotAgent::Handle(const protocol::RolloutAnnounce& msg, protocol::Outbox* out) {
+  Enqueue(msg, msg.seq, out);
+}
+void RobotAgent::Handle(const protocol::RolloutReturn& msg, protocol::Outbox* out) {
+  Enqueue(msg, msg.seq, out);
+}
+void RobotAgent::Handle(const protocol::DecisionResult& msg, protocol::Outbox* out) {
+  Enqueue(msg, msg.seq, out);
+}
+void RobotAgent::Handle(const protocol::TeamEvent& msg, protocol::Outbox* out) {
+  Enqueue(msg, msg.seq, out);
+}
+
+void RobotAgent::Enqueue(const TeamMessage& msg, std::uint32_t seq, protocol::Outbox* out) {
+  const auto* event = std::get_if<protocol::TeamEvent>(&msg);
+  const bool run_start = event != nullptr && event->kind == protocol::EventKind::kRunStart;
+  if (!in_run_) {
+    // outside a run only seq 0 = RunStart begins one; before the first run, early messages wait
+    if (!(run_start && seq == 0)) {
+      if (ended_) {
+        ++stats_.dropped_idle;
+      } else {
+        held_.emplace_back(seq, msg);
+        ++stats_.team_reordered;
+      }
+      return;
+    }
+  } else if (seq < next_seq_) {
+    ++stats_.dropped_duplicate_team;
+    return;
+  } else if (seq > next_seq_) {
+    held_.emplace_back(seq, msg);
+    ++stats_.team_reordered;
+    return;
+  }
+  Apply(msg, out);
+  next_seq_ = seq + 1;
+  // then whatever was waiting for this one
+  while (in_run_) {
+    const auto it = std::find_if(held_.begin(), held_.end(),
+                                 [&](const auto& h) { return h.first == next_seq_; });
+    if (it == held_.end()) break;
+    const TeamMessage next = it->second;
+    held_.erase(it);
+    Apply(next, out);
+    ++next_seq_;
+  }
+  std::erase_if(held_, [&](const auto& h) { return h.first < next_seq_; });
+}
+
+void RobotAgent::Apply(const TeamMessage& msg, protocol::Outbox* out) {
+  std::visit([&](const auto& m) { Apply(m, out); }, msg);
+}
+
+void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* out) {
+  has_rollout_ = true;
+  rollout_id_ = msg.rollout_id;
+  purpose_ = msg.purpose;
+  next_step_ = 0;
+  active_ = &transform_;
+  // the deciding robot evaluates phi + sigma * eps_m; every other robot keeps its phi
+  if (msg.purpose == protocol::Purpose::kCandidate && msg.robot == config_.robot) {
+    if (deciding_ && msg.candidate >= 0 && msg.candidate < candidates_) {
+      candidate_.mutable_params() = transform_.params();
+      AddScaled(sigma_, noise_.col(msg.candidate), &candidate_.mutable_params());
+      active_ = &candidate_;
+    } else {
+      ++stats_.dropped_malformed;
+    }
+  }
+  if (msg.purpose == protocol::Purpose::kGradient && tuner_ != nullptr) {
+    tuner_->Clear();
+    gradient_rollout_ = msg.rollout_id;
+  }
+  // an observation that came early
+  if (deferred_) {
+    const protocol::Observation obs = *deferred_;
+    deferred_.reset();
+    if (obs.rollout_id == rollout_id_ && obs.step == next_step_) {
+      Act(obs, out);
+    } else if (obs.rollout_id > rollout_id_) {
+      deferred_ = obs;
+    } else {
+      ++stats_.dropped_stale;
+    }
+  }
+}
+
+void RobotAgent::Apply(const protocol::RolloutReturn& msg, protocol::Outbox* /*out*/) {
+  // local fine-tuning: the CRN baseline (the nominal episode's prefix) and the gradient return
+  if (tuner_ == nullptr) return;
+  if (msg.purpose == protocol::Purpose::kNominal &&
+      msg.kind == protocol::ReturnKind::kDiscountedPrefix) {
+    crn_baseline_ = msg.value;
+    return;
+  }
+  if (msg.purpose != protocol::Purpose::kGradient || gradient_rollout_ != msg.rollout_id) return;
+  double baseline = msg.value;
+  if (crn_baseline_) {
+    baseline = *crn_baseline_;
+  } else if (return_count_ > 0) {
+    baseline = return_sum_ / static_cast<double>(return_count_);
+  }
+  stats_.gradient_updates +=
+      static_cast<std::uint64_t>(tuner_->Update(&transform_, msg.value - baseline));
+  return_sum_ += msg.value;
+  ++return_count_;
+  crn_baseline_.reset();
+  gradient_rollout_.reset();
+  tuner_->Clear();
+}
+
+void RobotAgent::Apply(const protocol::DecisionResult& msg, protocol::Outbox* /*out*/) {
+  if (msg.robot != config_.robot) return;
+  if (!deciding_) {
+    ++stats_.dropped_malformed;
+    return;
+  }
+  deciding_ = false;
+  if (msg.accepted >= 0 && msg.accepted < candidates_) {
+    // phi_i += alpha * sigma * eps_m*
+    AddScaled(step_, noise_.col(msg.accepted), &transform_.mutable_params());
+    ++stats_.accepted_updates;
+  } else if (msg.accepted != protocol::kNone) {
+    ++stats_.dropped_malformed;
+  }
+}
+
+void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/) {
+  switch (msg.kind) {
+    case protocol::EventKind::kRunStart:
+      ResetRun();
+      in_run_ = true;
+      ended_ = false;
+      return;
+    case protocol::EventKind::kDecisionStart:
+      if (msg.robot != config_.robot) return;
+      if (msg.count != candidates_ || candidates_ < 1) {
+        ++stats_.dropped_malformed;
+        return;
+      }
+      // eps_1..eps_M ~ N(0, I) from this robot's own stream; only this robot knows them
+      for (int m = 0; m < candidates_; ++m) DrawNoise(noise_.col(m));
+      deciding_ = true;
+      return;
+    case protocol::EventKind::kPerturb:
+      if (!uses_transform_) return;
+      DrawNoise(scratch_noise_);
+      AddScaled(sigma_, scratch_noise_, &transform_.mutable_params());
+      ++stats_.perturbations;
+      return;
+    case protocol::EventKind::kRunEnd:
+      in_run_ = false;
+      ended_ = true;
+      has_rollout_ = false;
+      deferred_.reset();
+      held_.clear();
+      return;
+  }
+  ++stats_.dropped_malformed;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void RobotAgent::ResetRun() {
+  // every per-run state back to its start: phi = 0, statistics, optimiser, streams
+  transform_.mutable_params().setZero();
+  candidate_.mutable_params().setZero();
+  normalizer_.Reset();
+  if (tuner_ != nullptr) {
+    tuner_->Clear();
+    tuner_->ResetOptimizer();
+  }
+  const auto r = static_cast<std::uint64_t>(config_.robot);
+  perturb_rng_ = core::Rng(config_.run_seed, core::Stream::kPerturb, r);
+  action_rng_ = core::Rng(config_.run_seed, core::Stream::kAction, r);
+  has_rollout_ = false;
+  next_step_ = 0;
+  active_ = &transform_;
+  deciding_ = false;
+  gradient_rollout_.reset();
+  crn_baseline_.reset();
+  return_sum_ = 0.0;
+  return_count_ = 0;
+}
+
+void RobotAgent::DrawNoise(Eigen::Ref<Eigen::VectorXf> noise) {
+  for (Eigen::Index k = 0; k < noise.size(); ++k) {
+    noise[k] = static_cast<float>(perturb_rng_.Normal());
+  }
+}
+
+void RobotAgent::AddScaled(float scale, const Eigen::Ref<const Eigen::VectorXf>& noise,
+                           Eigen::VectorXf* phi) {
+  // the increment is rounded to float first, so phi + delta is exactly what is stored
+  delta_ = scale * noise;
+  *phi += delta_;
+}
+
+}  // namespace dcada::robot

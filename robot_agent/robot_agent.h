@@ -1,0 +1,136 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "common/config/method_params.h"
+#include "common/core/rng.h"
+#include "common/nn/policy.h"
+#include "common/nn/transform.h"
+#include "common/protocol/messages.h"
+#include "robot_agent/local_fine_tuner.h"
+#include "robot_agent/obs_normalizer.h"
+
+namespace dcada::robot {
+
+/// What one robot agent needs to know: its index, the run seed and the method.
+struct RobotConfig {
+  int robot = 0;
+  std::uint64_t run_seed = 0;
+  config::MethodParams method;
+};
+
+/// What a robot agent counted; every dropped message is counted under one reason.
+struct RobotStats {
+  std::uint64_t actions_sent = 0;
+  std::uint64_t observations_deferred = 0;   ///< arrived before their rollout's announcement
+  std::uint64_t team_reordered = 0;          ///< team messages held until their turn (seq)
+  std::uint64_t dropped_wrong_robot = 0;     ///< an observation addressed to another robot
+  std::uint64_t dropped_stale = 0;           ///< for an earlier rollout, or an earlier step
+  std::uint64_t dropped_duplicate_team = 0;  ///< a team message whose seq was already applied
+  std::uint64_t dropped_malformed = 0;       ///< wrong dimension, candidate or event out of range
+  std::uint64_t dropped_idle = 0;            ///< anything but a RunStart outside a run
+  std::uint64_t accepted_updates = 0;
+  std::uint64_t perturbations = 0;
+  std::uint64_t gradient_updates = 0;  ///< Adam steps applied
+  std::uint64_t dropped() const;
+};
+
+/// One robot as a message-driven state machine (no I/O, no clock, no threads). It owns its copy
+/// of the frozen policy, its transform phi_i, its perturbation stream Rng(run_seed, kPerturb, i),
+/// the candidate perturbations of its current decision, its observation statistics and its
+/// fine-tuning state. It maps its own observation to its action, a_i = pi(g_phi_i(o_i)), and
+/// reacts to team messages; it never sees another robot's observation.
+///
+/// Team messages are applied in `seq` order (early ones wait, repeated ones are dropped); an
+/// observation that arrives before its rollout's announcement waits for it.
+class RobotAgent {
+ public:
+  /// Copies the policy. Methods: dcada, random_perturb and local_ft put the transform in front
+  /// of the policy; shared and obs_norm do not; normalize_obs normalises first.
+  RobotAgent(const RobotConfig& config, const nn::Policy& policy);
+
+  void Handle(const protocol::Observation& obs, protocol::Outbox* out);
+  void Handle(const protocol::RolloutAnnounce& msg, protocol::Outbox* out);
+  void Handle(const protocol::RolloutReturn& msg, protocol::Outbox* out);
+  void Handle(const protocol::DecisionResult& msg, protocol::Outbox* out);
+  void Handle(const protocol::TeamEvent& msg, protocol::Outbox* out);
+
+  int robot() const { return config_.robot; }
+  /// The transform's current parameters phi_i.
+  const Eigen::VectorXf& phi() const { return transform_.params(); }
+  /// The perturbation eps_m of the current decision's candidate m (empty outside a decision).
+  Eigen::VectorXf candidate_noise(int m) const;
+  const ObsNormalizer& normalizer() const { return normalizer_; }
+  /// Whether a run is in progress (between RunStart and RunEnd).
+  bool in_run() const { return in_run_; }
+  const RobotStats& stats() const { return stats_; }
+
+ private:
+  using TeamMessage = std::variant<protocol::RolloutAnnounce, protocol::RolloutReturn,
+                                   protocol::DecisionResult, protocol::TeamEvent>;
+
+  // sequencing of team messages
+  void Enqueue(const TeamMessage& msg, std::uint32_t seq, protocol::Outbox* out);
+  void Apply(const TeamMessage& msg, protocol::Outbox* out);
+  void Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* out);
+  void Apply(const protocol::RolloutReturn& msg, protocol::Outbox* out);
+  void Apply(const protocol::DecisionResult& msg, protocol::Outbox* out);
+  void Apply(const protocol::TeamEvent& msg, protocol::Outbox* out);
+
+  void ResetRun();
+  void Act(const protocol::Observation& obs, protocol::Outbox* out);
+  void DrawNoise(Eigen::Ref<Eigen::VectorXf> noise);
+  void AddScaled(float scale, const Eigen::Ref<const Eigen::VectorXf>& noise, Eigen::VectorXf* phi);
+
+  RobotConfig config_;
+  const nn::Policy policy_;
+  bool uses_transform_;
+  int candidates_;
+  float sigma_;
+  float step_;  // alpha * sigma
+  nn::Transform transform_;
+  nn::Transform candidate_;  // phi + sigma * eps_m during candidate rollouts
+  ObsNormalizer normalizer_;
+  std::unique_ptr<LocalFineTuner> tuner_;
+  core::Rng perturb_rng_;
+  core::Rng action_rng_;
+
+  // run and team sequencing
+  bool in_run_ = false;
+  bool ended_ = false;  // a run has ended; only a new RunStart is accepted
+  std::uint32_t next_seq_ = 0;
+  std::vector<std::pair<std::uint32_t, TeamMessage>> held_;
+
+  // current rollout
+  bool has_rollout_ = false;
+  std::uint32_t rollout_id_ = 0;
+  protocol::Purpose purpose_ = protocol::Purpose::kNominal;
+  std::int32_t next_step_ = 0;
+  const nn::Transform* active_ = nullptr;
+  std::optional<protocol::Observation> deferred_;
+
+  // current decision: eps_m in column m
+  bool deciding_ = false;
+  Eigen::MatrixXf noise_;
+  Eigen::VectorXf scratch_noise_;
+  Eigen::VectorXf delta_;
+
+  // local fine-tuning: the gradient rollout and its baseline
+  std::optional<std::uint32_t> gradient_rollout_;
+  std::optional<double> crn_baseline_;
+  double return_sum_ = 0.0;
+  std::int64_t return_count_ = 0;
+
+  // per-step scratch
+  std::vector<float> input_;
+  std::vector<float> hat_;
+  RobotStats stats_;
+};
+
+}  // namespace dcada::robot

@@ -1,0 +1,359 @@
+// the robot agent: own observation -> own action, and its reactions to team messages
+#include "robot_agent/robot_agent.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <variant>
+#include <vector>
+
+#include "common/config/tables.h"
+#include "common/core/rng.h"
+
+namespace dcada::robot {
+namespace {
+
+using protocol::EventKind;
+using protocol::Outbox;
+using protocol::Purpose;
+
+constexpr int kObs = 70;
+constexpr std::uint64_t kSeed = 17;
+
+nn::Policy MakePolicy() {
+  nn::PolicyArch arch;
+  arch.obs_dim = kObs;
+  arch.hidden = 32;
+  return nn::Policy::Random(arch, 3);
+}
+
+RobotAgent MakeAgent(const std::string& method, int robot = 0) {
+  RobotConfig c;
+  c.robot = robot;
+  c.run_seed = kSeed;
+  c.method = config::LoadMethod(method);
+  return RobotAgent(c, MakePolicy());
+}
+
+protocol::Observation Obs(std::uint32_t rollout, int step, int robot, std::uint64_t seed = 1) {
+  protocol::Observation o;
+  o.rollout_id = rollout;
+  o.step = step;
+  o.robot = robot;
+  o.dim = kObs;
+  core::Rng rng(seed * 1000 + static_cast<std::uint64_t>(step));
+  for (int k = 0; k < kObs; ++k)
+    o.values[static_cast<std::size_t>(k)] = static_cast<float>(rng.Uniform());
+  return o;
+}
+
+// builds team messages with consecutive sequence numbers
+struct Team {
+  std::uint32_t seq = 0;
+  protocol::TeamEvent Event(EventKind kind, int robot = protocol::kNone, int count = 0) {
+    protocol::TeamEvent e;
+    e.seq = seq++;
+    e.kind = kind;
+    e.robot = robot;
+    e.count = count;
+    return e;
+  }
+  protocol::RolloutAnnounce Announce(std::uint32_t id, Purpose p, int robot = protocol::kNone,
+                                     int candidate = protocol::kNone) {
+    protocol::RolloutAnnounce a;
+    a.seq = seq++;
+    a.rollout_id = id;
+    a.purpose = p;
+    a.robot = robot;
+    a.candidate = candidate;
+    return a;
+  }
+  protocol::DecisionResult Decision(int robot, int accepted) {
+    protocol::DecisionResult d;
+    d.seq = seq++;
+    d.robot = robot;
+    d.accepted = accepted;
+    return d;
+  }
+  protocol::RolloutReturn Return(std::uint32_t id, Purpose p, protocol::ReturnKind kind,
+                                 double value) {
+    protocol::RolloutReturn r;
+    r.seq = seq++;
+    r.rollout_id = id;
+    r.purpose = p;
+    r.kind = kind;
+    r.value = value;
+    return r;
+  }
+};
+
+// the action the agent sends for one observation
+protocol::Action ActOn(RobotAgent& agent, const protocol::Observation& o) {
+  Outbox out;
+  agent.Handle(o, &out);
+  EXPECT_EQ(out.size(), 1U);
+  if (out.size() != 1U) return {};
+  return std::get<protocol::Action>(out[0]);
+}
+
+// pi(g_phi(o)) computed outside the agent
+std::array<float, 2> Expected(const Eigen::VectorXf* phi, const protocol::Observation& o) {
+  const nn::Policy policy = MakePolicy();
+  std::vector<float> x(o.values.begin(), o.values.begin() + kObs);
+  if (phi != nullptr) {
+    nn::Transform t(kObs);
+    t.set_params(*phi);
+    t.Apply(x.data(), x.data());
+  }
+  std::array<float, 2> a{};
+  policy.Act(x.data(), a.data());
+  return a;
+}
+
+TEST(RobotAgentTest, ActsOnlyOnItsOwnObservation) {
+  RobotAgent agent = MakeAgent("shared", 2);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  agent.Handle(Obs(0, 0, 1), &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().dropped_wrong_robot, 1U);
+  const protocol::Action a = ActOn(agent, Obs(0, 0, 2));
+  EXPECT_EQ(a.robot, 2);
+  EXPECT_EQ(a.step, 0);
+  EXPECT_EQ(a.a, Expected(nullptr, Obs(0, 0, 2)));
+}
+
+TEST(RobotAgentTest, DcAdaAtZeroPhiActsExactlyAsTheSharedPolicy) {
+  RobotAgent shared = MakeAgent("shared");
+  RobotAgent dcada = MakeAgent("dcada");
+  Team t1, t2;
+  Outbox out;
+  shared.Handle(t1.Event(EventKind::kRunStart), &out);
+  dcada.Handle(t2.Event(EventKind::kRunStart), &out);
+  shared.Handle(t1.Announce(0, Purpose::kNominal), &out);
+  dcada.Handle(t2.Announce(0, Purpose::kNominal), &out);
+  for (int step = 0; step < 5; ++step) {
+    EXPECT_EQ(ActOn(shared, Obs(0, step, 0)).a, ActOn(dcada, Obs(0, step, 0)).a);
+  }
+}
+
+TEST(RobotAgentTest, CandidateRolloutPerturbsOnlyTheDecidingRobot) {
+  RobotAgent r0 = MakeAgent("dcada", 0);
+  RobotAgent r1 = MakeAgent("dcada", 1);
+  Team team;
+  Outbox out;
+  const auto start = team.Event(EventKind::kRunStart);
+  const auto decide = team.Event(EventKind::kDecisionStart, 0, 8);
+  const auto cand = team.Announce(0, Purpose::kCandidate, 0, 5);
+  for (RobotAgent* r : {&r0, &r1}) {
+    r->Handle(start, &out);
+    r->Handle(decide, &out);
+    r->Handle(cand, &out);
+  }
+  ASSERT_EQ(r0.candidate_noise(5).size(), r0.phi().size());
+  EXPECT_EQ(r1.candidate_noise(5).size(), 0);  // robot 1 is not deciding
+
+  // robot 0 acts with phi + sigma * eps_5, robot 1 with its own phi (zero)
+  const Eigen::VectorXf eps = r0.candidate_noise(5);
+  const auto sigma = static_cast<float>(config::LoadMethod("dcada").sigma);
+  Eigen::VectorXf delta = sigma * eps;
+  Eigen::VectorXf perturbed = r0.phi();
+  perturbed += delta;
+  EXPECT_EQ(ActOn(r0, Obs(0, 0, 0)).a, Expected(&perturbed, Obs(0, 0, 0)));
+  EXPECT_EQ(ActOn(r1, Obs(0, 0, 1)).a, Expected(nullptr, Obs(0, 0, 1)));
+  EXPECT_EQ(r0.phi().norm(), 0.0F);  // evaluating a candidate does not change phi
+}
+
+TEST(RobotAgentTest, AcceptedCandidateAddsExactlyAlphaSigmaEps) {
+  RobotAgent agent = MakeAgent("dcada");
+  const config::MethodParams m = config::LoadMethod("dcada");
+  const auto step = static_cast<float>(m.alpha * m.sigma);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  for (int round = 0; round < 3; ++round) {
+    agent.Handle(team.Event(EventKind::kDecisionStart, 0, m.candidates), &out);
+    const int chosen = (3 * round + 2) % m.candidates;
+    const Eigen::VectorXf eps = agent.candidate_noise(chosen);
+    const Eigen::VectorXf before = agent.phi();
+    agent.Handle(team.Decision(0, chosen), &out);
+    // expected: phi + round(step * eps) element by element
+    ASSERT_EQ(agent.phi().size(), before.size());
+    for (Eigen::Index k = 0; k < before.size(); ++k) {
+      volatile float d = step * eps[k];
+      const float expected = before[k] + d;
+      ASSERT_EQ(agent.phi()[k], expected) << "round " << round << " k " << k;
+    }
+    EXPECT_GT((agent.phi() - before).norm(), 0.0F);
+  }
+  EXPECT_EQ(agent.stats().accepted_updates, 3U);
+}
+
+TEST(RobotAgentTest, RejectedOrOtherRobotsDecisionsKeepPhi) {
+  RobotAgent agent = MakeAgent("dcada", 1);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Event(EventKind::kDecisionStart, 1, 8), &out);
+  agent.Handle(team.Decision(1, protocol::kNone), &out);
+  EXPECT_EQ(agent.phi().norm(), 0.0F);
+  agent.Handle(team.Event(EventKind::kDecisionStart, 0, 8), &out);
+  agent.Handle(team.Decision(0, 3), &out);
+  EXPECT_EQ(agent.phi().norm(), 0.0F);
+  EXPECT_EQ(agent.stats().accepted_updates, 0U);
+  EXPECT_EQ(agent.stats().dropped(), 0U);
+}
+
+TEST(RobotAgentTest, PerturbEventAddsSigmaNoiseFromItsOwnStream) {
+  for (int robot = 0; robot < 4; ++robot) {
+    RobotAgent agent = MakeAgent("random_perturb", robot);
+    Team team;
+    Outbox out;
+    agent.Handle(team.Event(EventKind::kRunStart), &out);
+    agent.Handle(team.Event(EventKind::kPerturb), &out);
+    core::Rng rng(kSeed, core::Stream::kPerturb, static_cast<std::uint64_t>(robot));
+    const auto sigma = static_cast<float>(config::LoadMethod("random_perturb").sigma);
+    for (Eigen::Index k = 0; k < agent.phi().size(); ++k) {
+      volatile float d = sigma * static_cast<float>(rng.Normal());
+      ASSERT_EQ(agent.phi()[k], 0.0F + d) << "robot " << robot << " k " << k;
+    }
+    EXPECT_EQ(agent.stats().perturbations, 1U);
+  }
+}
+
+TEST(RobotAgentTest, TeamMessagesApplyInSequenceOrder) {
+  Team team;
+  using TeamMessage =
+      std::variant<protocol::RolloutAnnounce, protocol::DecisionResult, protocol::TeamEvent>;
+  std::vector<TeamMessage> msgs;
+  msgs.emplace_back(team.Event(EventKind::kRunStart));
+  msgs.emplace_back(team.Event(EventKind::kDecisionStart, 0, 8));
+  msgs.emplace_back(team.Decision(0, 4));
+  msgs.emplace_back(team.Event(EventKind::kDecisionStart, 0, 8));
+  msgs.emplace_back(team.Decision(0, 1));
+  msgs.emplace_back(team.Announce(7, Purpose::kNominal));
+
+  RobotAgent ordered = MakeAgent("dcada");
+  RobotAgent shuffled = MakeAgent("dcada");
+  Outbox out;
+  const auto deliver = [&](RobotAgent& agent, const TeamMessage& m) {
+    std::visit([&](const auto& x) { agent.Handle(x, &out); }, m);
+  };
+  for (const auto& m : msgs) deliver(ordered, m);
+  for (const int k : {5, 2, 4, 0, 3, 1}) deliver(shuffled, msgs[static_cast<std::size_t>(k)]);
+  EXPECT_EQ(shuffled.phi(), ordered.phi());
+  EXPECT_GT(ordered.phi().norm(), 0.0F);
+  EXPECT_GT(shuffled.stats().team_reordered, 0U);
+  EXPECT_EQ(ActOn(shuffled, Obs(7, 0, 0)).a, ActOn(ordered, Obs(7, 0, 0)).a);
+
+  // a repeated message is dropped, not applied twice
+  deliver(shuffled, msgs[2]);
+  EXPECT_EQ(shuffled.stats().dropped_duplicate_team, 1U);
+  EXPECT_EQ(shuffled.phi(), ordered.phi());
+}
+
+TEST(RobotAgentTest, EarlyObservationWaitsForItsAnnouncement) {
+  RobotAgent agent = MakeAgent("shared");
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(Obs(0, 0, 0), &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().observations_deferred, 1U);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]).a, Expected(nullptr, Obs(0, 0, 0)));
+
+  // stale, out-of-step and wrong-sized observations are dropped
+  out.clear();
+  agent.Handle(Obs(0, 0, 0), &out);
+  agent.Handle(Obs(0, 5, 0), &out);
+  protocol::Observation bad = Obs(0, 1, 0);
+  bad.dim = 12;
+  agent.Handle(bad, &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().dropped_stale, 2U);
+  EXPECT_EQ(agent.stats().dropped_malformed, 1U);
+}
+
+TEST(RobotAgentTest, RunStartResetsNormalisationAndEverythingElse) {
+  RobotAgent agent = MakeAgent("obs_norm");
+  std::vector<std::array<float, 2>> first, second;
+  for (auto* actions : {&first, &second}) {
+    Team team;
+    Outbox out;
+    agent.Handle(team.Event(EventKind::kRunStart), &out);
+    EXPECT_EQ(agent.normalizer().count(), 0);
+    for (double v : agent.normalizer().mean()) ASSERT_EQ(v, 0.0);
+    agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+    for (int step = 0; step < 6; ++step) actions->push_back(ActOn(agent, Obs(0, step, 0)).a);
+    EXPECT_EQ(agent.normalizer().count(), 6);
+    agent.Handle(team.Event(EventKind::kRunEnd), &out);
+    EXPECT_FALSE(agent.in_run());
+    // after the run only a new RunStart is accepted
+    agent.Handle(Obs(0, 6, 0), &out);
+    EXPECT_TRUE(out.empty());
+  }
+  EXPECT_EQ(first, second);
+  // normalised inputs differ from raw ones: the policy sees something else than shared's
+  EXPECT_NE(first[3], Expected(nullptr, Obs(0, 3, 0)));
+}
+
+TEST(RobotAgentTest, NormalisationLearnsFromNominalEpisodesOnly) {
+  RobotAgent agent = MakeAgent("obs_norm");
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  for (int step = 0; step < 3; ++step) ActOn(agent, Obs(0, step, 0));
+  const std::vector<double> mean = agent.normalizer().mean();
+  // the same observation twice in an evaluation rollout gives the same action: no update
+  agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
+  const protocol::Action a0 = ActOn(agent, Obs(1, 0, 0, 9));
+  agent.Handle(team.Announce(2, Purpose::kBaseline, 0), &out);
+  const protocol::Action a1 = ActOn(agent, Obs(2, 0, 0, 9));
+  EXPECT_EQ(a0.a, a1.a);
+  EXPECT_EQ(agent.normalizer().count(), 3);
+  EXPECT_EQ(agent.normalizer().mean(), mean);
+}
+
+TEST(RobotAgentTest, LocalFtSamplesOnGradientRolloutsAndUpdatesPhi) {
+  RobotAgent agent = MakeAgent("local_ft");
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  const protocol::Action nominal = ActOn(agent, Obs(0, 0, 0));
+  EXPECT_EQ(nominal.a, Expected(nullptr, Obs(0, 0, 0)));
+  agent.Handle(team.Return(0, Purpose::kNominal, protocol::ReturnKind::kDiscountedPrefix, 1.0),
+               &out);
+  agent.Handle(team.Announce(1, Purpose::kGradient), &out);
+  int differs = 0;
+  for (int step = 0; step < 4; ++step) {
+    const protocol::Action a = ActOn(agent, Obs(1, step, 0));
+    differs += a.a != Expected(nullptr, Obs(1, step, 0)) ? 1 : 0;
+  }
+  EXPECT_EQ(differs, 4);  // sampled, not tanh(mean)
+  EXPECT_EQ(agent.phi().norm(), 0.0F);
+  agent.Handle(team.Return(1, Purpose::kGradient, protocol::ReturnKind::kDiscounted, 3.0), &out);
+  EXPECT_GT(agent.phi().norm(), 0.0F);
+  EXPECT_EQ(agent.stats().gradient_updates, 1U);
+}
+
+TEST(RobotAgentTest, EachRobotDrawsFromItsOwnStream) {
+  RobotAgent r0 = MakeAgent("dcada", 0);
+  RobotAgent r1 = MakeAgent("dcada", 1);
+  Team t0, t1;
+  Outbox out;
+  r0.Handle(t0.Event(EventKind::kRunStart), &out);
+  r1.Handle(t1.Event(EventKind::kRunStart), &out);
+  r0.Handle(t0.Event(EventKind::kDecisionStart, 0, 8), &out);
+  r1.Handle(t1.Event(EventKind::kDecisionStart, 1, 8), &out);
+  EXPECT_NE(r0.candidate_noise(0), r1.candidate_noise(0));
+  EXPECT_NE(r0.candidate_noise(0), r0.candidate_noise(1));
+}
+
+}  // namespace
+}  // namespace dcada::robot

@@ -1,0 +1,242 @@
+// the simulator server: own observations per robot, stepping, reports, dropped messages
+#include "sim_server/sim_server.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "common/config/experiment.h"
+#include "common/eval/controller.h"
+#include "common/eval/episode.h"
+
+namespace dcada::simserver {
+namespace {
+
+using protocol::Action;
+using protocol::Observation;
+using protocol::Outbox;
+using protocol::RolloutReport;
+using protocol::RolloutStart;
+
+config::Experiment Exp(const char* env, int horizon = 60) {
+  config::Overrides o;
+  o.env = env;
+  o.level = "H3";
+  config::Experiment e = config::LoadExperiment(std::nullopt, o);
+  e.env.common.horizon = horizon;
+  return e;
+}
+
+SimServer MakeServer(const config::Experiment& e) { return SimServer(e.env, e.sensors, e.stress); }
+
+RolloutStart Start(std::uint32_t id, std::uint64_t seed, int max_steps, int prefix = 0,
+                   double gamma = 1.0) {
+  RolloutStart s;
+  s.rollout_id = id;
+  s.episode_seed = seed;
+  s.max_steps = max_steps;
+  s.prefix_steps = prefix;
+  s.gamma = gamma;
+  return s;
+}
+
+Action Act(std::uint32_t id, int step, int robot, float ax = 0.0F, float ay = 0.0F) {
+  Action a;
+  a.rollout_id = id;
+  a.step = step;
+  a.robot = robot;
+  a.a = {ax, ay};
+  return a;
+}
+
+// a deterministic action per (step, robot) that moves the robots
+Action Scripted(std::uint32_t id, int step, int robot) {
+  const float ax = std::sin(0.1F * static_cast<float>(step + 3 * robot));
+  const float ay = std::cos(0.07F * static_cast<float>(2 * step - robot));
+  return Act(id, step, robot, ax, ay);
+}
+
+// answers every observation with the scripted action until the report; returns it
+RolloutReport Drive(SimServer& sim, std::uint32_t id, Outbox out) {
+  while (true) {
+    Outbox next;
+    for (const auto& m : out) {
+      if (const auto* r = std::get_if<RolloutReport>(&m)) return *r;
+      const auto& o = std::get<Observation>(m);
+      sim.Handle(Scripted(id, o.step, o.robot), &next);
+    }
+    out = std::move(next);
+    if (out.empty()) ADD_FAILURE() << "the simulator stopped sending";
+    if (out.empty()) return {};
+  }
+}
+
+TEST(SimServerTest, SendsEachRobotOnlyItsOwnObservation) {
+  const auto e = Exp("warehouse");
+  SimServer sim = MakeServer(e);
+  Outbox out;
+  sim.Handle(Start(0, 1234, 50), &out);
+  ASSERT_EQ(out.size(), 4U);
+  const sim::World world(e.env, e.sensors, e.stress);
+  sim::WorldState state;
+  world.Reset(1234, &state);
+  for (int i = 0; i < 4; ++i) {
+    const auto& o = std::get<Observation>(out[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(o.robot, i);
+    EXPECT_EQ(o.step, 0);
+    EXPECT_EQ(o.rollout_id, 0U);
+    ASSERT_EQ(o.dim, 73);
+    const float* expected = world.Observation(state, i);
+    for (int k = 0; k < o.dim; ++k) EXPECT_EQ(o.values[static_cast<std::size_t>(k)], expected[k]);
+    for (int k = o.dim; k < protocol::kMaxObsDim; ++k) {
+      EXPECT_EQ(o.values[static_cast<std::size_t>(k)], 0.0F);
+    }
+  }
+}
+
+TEST(SimServerTest, StepsOnlyWhenAllFourActionsArrived) {
+  SimServer sim = MakeServer(Exp("mapping"));
+  Outbox out;
+  sim.Handle(Start(0, 5, 50), &out);
+  out.clear();
+  for (int i = 0; i < 3; ++i) sim.Handle(Act(0, 0, i), &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(sim.state().t, 0);
+  sim.Handle(Act(0, 0, 3), &out);
+  EXPECT_EQ(sim.state().t, 1);
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_EQ(std::get<Observation>(out[0]).step, 1);
+}
+
+TEST(SimServerTest, ReportEqualsRunEpisodeWithTheSameActions) {
+  for (const char* env : {"warehouse", "search_rescue", "mapping"}) {
+    const auto e = Exp(env, 80);
+    SimServer sim = MakeServer(e);
+    Outbox out;
+    sim.Handle(Start(3, 99, 1000), &out);
+    const RolloutReport rep = Drive(sim, 3, out);
+
+    // the same episode through eval::RunEpisode with a controller giving the same actions
+    struct ScriptController : eval::Controller {
+      int step = 0;
+      void Act(int robot, const float*, float* a) override {
+        const Action s = Scripted(0, step, robot);
+        a[0] = s.a[0];
+        a[1] = s.a[1];
+        if (robot == 3) ++step;
+      }
+    } controller;
+    const sim::World world(e.env, e.sensors, e.stress);
+    sim::WorldState state;
+    const eval::EpisodeRecord ref = eval::RunEpisode(world, 99, controller, &state);
+    EXPECT_EQ(rep.rollout_id, 3U);
+    EXPECT_EQ(rep.episode_seed, 99U);
+    EXPECT_EQ(rep.ret, ref.reward) << env;
+    EXPECT_EQ(rep.steps, ref.steps) << env;
+    EXPECT_EQ(rep.success, ref.success) << env;
+    EXPECT_EQ(rep.progress, ref.progress) << env;
+    EXPECT_TRUE(rep.done);
+    const auto named = NamedCounters(e.env.kind, rep);
+    ASSERT_EQ(named.size(), ref.counters.size()) << env;
+    for (std::size_t k = 0; k < named.size(); ++k) {
+      EXPECT_EQ(named[k].first, ref.counters[k].first) << env;
+      EXPECT_EQ(named[k].second, ref.counters[k].second) << env << " " << named[k].first;
+    }
+  }
+}
+
+TEST(SimServerTest, StopsAtMaxStepsAndComputesDiscountedReturns) {
+  const auto e = Exp("mapping", 100);
+  SimServer sim = MakeServer(e);
+  Outbox out;
+  sim.Handle(Start(0, 7, 20, /*prefix=*/5, /*gamma=*/0.9), &out);
+  const RolloutReport rep = Drive(sim, 0, out);
+  EXPECT_EQ(rep.steps, 20);
+  EXPECT_EQ(rep.max_steps, 20);
+  EXPECT_FALSE(rep.done);
+
+  // the same 20 steps by hand
+  const sim::World world(e.env, e.sensors, e.stress);
+  sim::WorldState state;
+  world.Reset(7, &state);
+  double total = 0.0, discounted = 0.0, prefix = 0.0, g = 1.0;
+  for (int t = 0; t < 20; ++t) {
+    sim::JointAction a{};
+    for (int i = 0; i < 4; ++i) {
+      const Action s = Scripted(0, t, i);
+      a[static_cast<std::size_t>(i)] = {s.a[0], s.a[1]};
+    }
+    const double r = world.Step(a, &state).reward;
+    total += r;
+    discounted += g * r;
+    g *= 0.9;
+    if (t + 1 == 5) prefix = discounted;
+  }
+  EXPECT_EQ(rep.ret, total);
+  EXPECT_EQ(rep.discounted_ret, discounted);
+  EXPECT_EQ(rep.prefix_discounted_ret, prefix);
+  EXPECT_NE(rep.discounted_ret, rep.ret);
+}
+
+TEST(SimServerTest, CountsAndDropsUnexpectedMessages) {
+  const auto e = Exp("search_rescue");
+  SimServer reference = MakeServer(e);
+  Outbox ref_out;
+  reference.Handle(Start(1, 42, 30), &ref_out);
+  const RolloutReport expected = Drive(reference, 1, ref_out);
+
+  SimServer sim = MakeServer(e);
+  Outbox out;
+  sim.Handle(Start(1, 42, 30), &out);
+  Outbox junk;
+  sim.Handle(Act(1, 0, 4), &junk);                                           // unknown robot
+  sim.Handle(Act(1, 0, -1), &junk);                                          // unknown robot
+  sim.Handle(Act(2, 0, 0), &junk);                                           // another rollout
+  sim.Handle(Act(1, 3, 0), &junk);                                           // another step
+  sim.Handle(Act(1, 0, 0, std::numeric_limits<float>::quiet_NaN()), &junk);  // malformed
+  sim.Handle(Start(1, 42, 30), &junk);                                       // repeated start
+  sim.Handle(Start(5, 42, 0), &junk);                                        // max_steps 0
+  sim.Handle(Scripted(1, 0, 2), &junk);
+  sim.Handle(Scripted(1, 0, 2), &junk);  // duplicate
+  EXPECT_TRUE(junk.empty());
+  EXPECT_EQ(sim.stats().dropped_unknown_robot, 2U);
+  EXPECT_EQ(sim.stats().dropped_wrong_rollout, 2U);
+  EXPECT_EQ(sim.stats().dropped_step_mismatch, 1U);
+  EXPECT_EQ(sim.stats().dropped_malformed, 2U);
+  EXPECT_EQ(sim.stats().dropped_duplicate, 1U);
+  EXPECT_EQ(sim.stats().dropped(), 8U);
+  EXPECT_EQ(sim.state().t, 0);
+
+  // the rollout is unharmed: the remaining actions give the undisturbed report
+  for (int i : {0, 1, 3}) sim.Handle(Scripted(1, 0, i), &junk);
+  const RolloutReport rep = Drive(sim, 1, junk);
+  EXPECT_EQ(rep.ret, expected.ret);
+  EXPECT_EQ(rep.steps, expected.steps);
+  EXPECT_EQ(rep.dropped_messages, 8U);
+
+  // after the report nothing is running: actions are stale
+  Outbox after;
+  sim.Handle(Act(1, rep.steps, 0), &after);
+  EXPECT_TRUE(after.empty());
+  EXPECT_EQ(sim.stats().dropped_wrong_rollout, 3U);
+}
+
+TEST(SimServerTest, NewerStartPreemptsTheRunningRollout) {
+  SimServer sim = MakeServer(Exp("mapping"));
+  Outbox out;
+  sim.Handle(Start(0, 1, 50), &out);
+  for (int i = 0; i < 4; ++i) sim.Handle(Act(0, 0, i), &out);
+  out.clear();
+  sim.Handle(Start(1, 2, 50), &out);
+  EXPECT_EQ(sim.stats().preempted, 1U);
+  ASSERT_EQ(out.size(), 4U);
+  EXPECT_EQ(std::get<Observation>(out[0]).rollout_id, 1U);
+  EXPECT_EQ(std::get<Observation>(out[0]).step, 0);
+  EXPECT_EQ(sim.state().seed, 2U);
+}
+
+}  // namespace
+}  // namespace dcada::simserver

@@ -1,0 +1,3 @@
+dcada_add_test(train_gae_test SOURCES gae_test.cc LIBS dcada::train)
+dcada_add_test(train_a2c_test LABEL integration TIMEOUT 300 SOURCES a2c_test.cc
+               LIBS dcada::train dcada::config dcada::eval)
