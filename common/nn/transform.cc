@@ -59,18 +59,32 @@ void Transform::set_params(const Eigen::VectorXf& phi) {
   phi_ = phi;
 }
 
-void Transform::Apply(const float* obs, float* out) const {
+struct Transform::Views {
+  ConstMatrixMap w_e;
+  ConstVectorMap b_e, g, beta;
+  ConstMatrixMap w_h;
+  ConstVectorMap b_h;
+  ConstMatrixMap w_d;
+  ConstVectorMap b_d;
+};
+
+Transform::Views Transform::views() const {
   // views into phi_, so that perturbing phi_ perturbs the network
   const Eigen::Index d = obs_dim_;
   const float* p = phi_.data();
-  const ConstMatrixMap w_e(p, kLatent, d);
-  const ConstVectorMap b_e(p + off_be_, kLatent);
-  const ConstVectorMap g(p + off_g_, kLatent);
-  const ConstVectorMap beta(p + off_beta_, kLatent);
-  const ConstMatrixMap w_h(p + off_wh_, kHidden, kLatent);
-  const ConstVectorMap b_h(p + off_bh_, kHidden);
-  const ConstMatrixMap w_d(p + off_wd_, d, kHidden);
-  const ConstVectorMap b_d(p + off_bd_, d);
+  return Views{ConstMatrixMap(p, kLatent, d),
+               ConstVectorMap(p + off_be_, kLatent),
+               ConstVectorMap(p + off_g_, kLatent),
+               ConstVectorMap(p + off_beta_, kLatent),
+               ConstMatrixMap(p + off_wh_, kHidden, kLatent),
+               ConstVectorMap(p + off_bh_, kHidden),
+               ConstMatrixMap(p + off_wd_, d, kHidden),
+               ConstVectorMap(p + off_bd_, d)};
+}
+
+void Transform::Apply(const float* obs, float* out) const {
+  const Eigen::Index d = obs_dim_;
+  const auto [w_e, b_e, g, beta, w_h, b_h, w_d, b_d] = views();
   const ConstVectorMap o(obs, d);
 
   // encoder: ReLU(W_e o + b_e)
@@ -108,14 +122,7 @@ void Transform::Backward(const float* obs, const float* d_out, Eigen::VectorXf* 
     throw std::invalid_argument(msg);
   }
   const Eigen::Index d = obs_dim_;
-  const float* p = phi_.data();
-  const ConstMatrixMap w_e(p, kLatent, d);
-  const ConstVectorMap b_e(p + off_be_, kLatent);
-  const ConstVectorMap g(p + off_g_, kLatent);
-  const ConstVectorMap beta(p + off_beta_, kLatent);
-  const ConstMatrixMap w_h(p + off_wh_, kHidden, kLatent);
-  const ConstVectorMap b_h(p + off_bh_, kHidden);
-  const ConstMatrixMap w_d(p + off_wd_, d, kHidden);
+  const auto [w_e, b_e, g, beta, w_h, b_h, w_d, b_d] = views();
   const ConstVectorMap o(obs, d);
   const ConstVectorMap dout(d_out, d);
   float* gp = grad_phi->data();

@@ -51,6 +51,9 @@ class Transform {
   int obs_dim_;
   // offsets of the blocks of phi_, in layout order
   Eigen::Index off_be_, off_g_, off_beta_, off_wh_, off_bh_, off_wd_, off_bd_;
+  // read-only maps of the parameter blocks inside phi_ (defined in transform.cc)
+  struct Views;
+  Views views() const;
   Eigen::VectorXf phi_;
   // scratch for Apply (mutable: Apply is logically const)
   mutable Eigen::VectorXf z_, h_, delta_;

@@ -11,20 +11,12 @@
 #include <stdexcept>
 
 #include "common/core/rng.h"
+#include "tests/support/eigen_util.h"
 
 namespace dcada::nn {
 namespace {
 
-// max |entry|; a plain loop: Eigen's AVX-512 max reduction trips a false -Wmaybe-uninitialized
-// in GCC 12
-template <typename Derived>
-float MaxAbs(const Eigen::DenseBase<Derived>& m) {
-  float best = 0.0F;
-  for (Eigen::Index c = 0; c < m.cols(); ++c) {
-    for (Eigen::Index r = 0; r < m.rows(); ++r) best = std::max(best, std::abs(m(r, c)));
-  }
-  return best;
-}
+using test::MaxAbs;
 
 Eigen::VectorXf RandomVector(core::Rng& rng, Eigen::Index n, double lo, double hi) {
   Eigen::VectorXf v(n);
