@@ -6,7 +6,7 @@
 #   never uses these episode seeds), LEVELS default H0 H1 H2 H3.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-dcada="$here/build/dcada"
+dcada="${DCADA_BUILD_DIR:-$here/build}/dcada"
 episodes=${1:-100}
 seed=${2:-1000}
 shift $(( $# > 2 ? 2 : $# )) || true

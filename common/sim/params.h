@@ -79,6 +79,9 @@ struct WarehouseParams {
   double package_radius = 0;  ///< size of a package for placement and RGB
   double spawn_jitter = 0;    ///< bounded perturbation around each quadrant centre
   int success_delivered = 0;
+  /// packages farther than this from a robot are absent from its goal summary (it must find
+  /// them with its sensors); the drop-off zone is always given while carrying
+  double goal_summary_radius = 0;
   bool operator==(const WarehouseParams&) const = default;
 };
 

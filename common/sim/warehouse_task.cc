@@ -99,7 +99,7 @@ class WarehouseTask final : public Task {
     // commands), over the world size; 0 when no package is left
     const auto& robot = s.robots[static_cast<std::size_t>(i)];
     Vec2 goal{0.0, 0.0};
-    if (const std::optional<Vec2> target = CurrentTarget(s, robot)) {
+    if (const std::optional<Vec2> target = SummaryTarget(s, robot)) {
       const Vec2 rel = (*target - robot.pos) * (1.0 / p_.world_size);
       const double c = std::cos(robot.heading);
       const double sn = std::sin(robot.heading);
@@ -147,6 +147,13 @@ class WarehouseTask final : public Task {
       if (!best || Distance(robot.pos, t.pos) < Distance(robot.pos, *best)) best = t.pos;
     }
     return best;
+  }
+  // the goal summary's target: the current target, unless it is a package farther away than
+  // goal_summary_radius (then the robot has to find one with its sensors)
+  std::optional<Vec2> SummaryTarget(const WorldState& s, const RobotState& robot) const {
+    std::optional<Vec2> t = CurrentTarget(s, robot);
+    if (t && robot.carrying < 0 && Distance(robot.pos, *t) > p_.goal_summary_radius) t.reset();
+    return t;
   }
   // distance for the shaping term; with no pending package the term contributes nothing
   double TargetDistance(const WorldState& s, const RobotState& robot) const {

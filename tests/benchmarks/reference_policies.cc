@@ -40,14 +40,21 @@ class Reactive final : public eval::Controller {
   int extra_;
 };
 
-// warehouse only: always straight to the goal summary (the current target)
+// warehouse only: straight to the goal summary when it gives one, else as reactive
 class GoalFollower final : public eval::Controller {
  public:
-  void Act(int /*robot*/, const float* o, float* a) override {
+  void Act(int robot, const float* o, float* a) override {
+    if (o[5] == 0.0F && o[6] == 0.0F) {
+      reactive_.Act(robot, o, a);
+      return;
+    }
     const float n = std::hypot(o[5], o[6]) + 1e-6F;
     a[0] = o[5] / n;
     a[1] = o[6] / n;
   }
+
+ private:
+  Reactive reactive_{5};
 };
 
 void Row(const char* env, const char* level, const char* name, const sim::World& world,

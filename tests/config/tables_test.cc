@@ -83,11 +83,12 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   w.shelves = {{7.5, 7.5, 1.0},   {12.5, 7.5, 1.0}, {7.5, 12.5, 1.0},
                {12.5, 12.5, 1.0}, {10, 3, 0.8},     {10, 17, 0.8}};
   w.dropoff_zones = {{1.5, 10, 1.5}, {18.5, 10, 1.5}};
-  w.num_packages = 6;
+  w.num_packages = 2;
   w.pickup_radius = 0.6;
   w.package_radius = 0.15;
   w.spawn_jitter = 1.5;
   w.success_delivered = 2;
+  w.goal_summary_radius = 30.0;
   EXPECT_EQ(LoadEnvParams(EnvKind::kWarehouse), warehouse);
 
   sim::EnvParams rescue;

@@ -28,6 +28,7 @@ WarehouseParams Warehouse() {
   p.package_radius = 0.15;
   p.spawn_jitter = 1.0;
   p.success_delivered = 2;
+  p.goal_summary_radius = 40.0;
   return p;
 }
 
@@ -125,6 +126,27 @@ TEST(WarehouseRewardTest, GoalSummaryIsTheCurrentTargetInTheRobotFrame) {
   task->Extra(s, 0, extra);
   EXPECT_EQ(extra[1], 0.0F);
   EXPECT_EQ(extra[2], 0.0F);
+}
+
+TEST(WarehouseRewardTest, GoalSummaryOmitsPackagesBeyondItsRadius) {
+  WarehouseParams params = Warehouse();
+  params.goal_summary_radius = 5.0;
+  auto task = MakeWarehouseTask(Common(), params);
+  WorldState s = Base();
+  s.targets = {Package(16.0, 10.0)};  // 6 units from the robot at (10, 10)
+  float extra[5];
+  task->Extra(s, 0, extra);
+  EXPECT_EQ(extra[1], 0.0F);
+  EXPECT_EQ(extra[2], 0.0F);
+  s.targets[0].pos = {14.5, 10.0};  // 4.5 units: inside the radius
+  task->Extra(s, 0, extra);
+  EXPECT_NEAR(extra[1], 4.5F / 20.0F, 1e-7);
+  EXPECT_NEAR(extra[2], 0.0F, 1e-7);
+  // the drop-off zone is given while carrying, however far (8.5 units here)
+  s.robots[0].carrying = 0;
+  s.targets[0].active = false;
+  task->Extra(s, 0, extra);
+  EXPECT_NEAR(extra[1], -8.5F / 20.0F, 1e-7);
 }
 
 SearchRescueParams Rescue() {

@@ -70,6 +70,7 @@ sim::EnvParams EnvFromProto(const schema::EnvParamsProto& proto, sim::EnvKind ki
       w.package_radius = p.package_radius();
       w.spawn_jitter = p.spawn_jitter();
       w.success_delivered = p.success_delivered();
+      w.goal_summary_radius = p.goal_summary_radius();
       break;
     }
     case sim::EnvKind::kSearchRescue: {
@@ -121,6 +122,7 @@ schema::EnvParamsProto EnvToProto(const sim::EnvParams& env) {
       p->set_package_radius(w.package_radius);
       p->set_spawn_jitter(w.spawn_jitter);
       p->set_success_delivered(w.success_delivered);
+      p->set_goal_summary_radius(w.goal_summary_radius);
       break;
     }
     case sim::EnvKind::kSearchRescue: {

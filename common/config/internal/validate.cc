@@ -48,6 +48,7 @@ void ValidateWarehouse(const Checker& w) {
   w.Real("package_radius", R::LeftOpen(0.0, world / 2.0));
   w.Real("spawn_jitter", R::Closed(0.0, world / 4.0));
   w.Int("success_delivered", {1, packages});
+  w.Real("goal_summary_radius", R::LeftOpen(0.0, 2.0 * world));
 }
 
 void ValidateSearchRescue(const Checker& s) {
