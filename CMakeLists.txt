@@ -39,8 +39,10 @@ if(DCADA_SANITIZE)
 endif()
 target_compile_definitions(dcada_options INTERFACE EIGEN_MPL2_ONLY)
 
+# the DDS types (idlc)
+add_subdirectory(idl)
 add_subdirectory(common)
-# the three state machines of the distributed runtime (libraries; executables come with DDS)
+# the three state machines of the distributed runtime (libraries) and their DDS executables
 add_subdirectory(sim_server)
 add_subdirectory(robot_agent)
 add_subdirectory(coordinator)

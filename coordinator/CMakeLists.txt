@@ -2,3 +2,8 @@
 add_library(dcada_coordinator_lib coordinator.cc)
 add_library(dcada::coordinator_lib ALIAS dcada_coordinator_lib)
 target_link_libraries(dcada_coordinator_lib PUBLIC dcada::core dcada::config dcada::protocol)
+
+# the DDS executable (next to dcada in the build directory)
+add_executable(dcada_coordinator main.cc)
+target_link_libraries(dcada_coordinator PRIVATE dcada::dds)
+set_target_properties(dcada_coordinator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

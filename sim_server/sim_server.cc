@@ -48,6 +48,7 @@ void SimServer::Handle(const protocol::RolloutStart& start, protocol::Outbox* ou
   world_.Reset(start.episode_seed, &state_);
   received_.fill(false);
   num_received_ = 0;
+  previous_ = {};
   SendObservations(out);
 }
 
@@ -77,8 +78,22 @@ void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
   received_[r] = true;
   actions_[r] = {action.a[0], action.a[1]};
   if (++num_received_ < sim::kNumRobots) return;
+  Advance(out);
+}
 
+void SimServer::StepWithFallback(bool hold, protocol::Outbox* out) {
+  if (!active_) return;
+  for (std::size_t r = 0; r < sim::kNumRobots; ++r) {
+    if (received_[r]) continue;
+    actions_[r] = hold ? previous_[r] : sim::Action{};
+    ++stats_.fallback_actions;
+  }
+  Advance(out);
+}
+
+void SimServer::Advance(protocol::Outbox* out) {
   // all four actions of this step: advance the world
+  previous_ = actions_;
   const sim::StepResult result = world_.Step(actions_, &state_);
   ++stats_.steps;
   discounted_ += discount_ * result.reward;

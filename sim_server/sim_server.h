@@ -23,6 +23,7 @@ struct SimServerStats {
   std::uint64_t dropped_duplicate = 0;      ///< a second action of a robot for the same step
   std::uint64_t dropped_malformed = 0;      ///< a non-finite action or a start with max_steps < 1
   std::uint64_t preempted = 0;              ///< rollouts abandoned for a newer RolloutStart
+  std::uint64_t fallback_actions = 0;       ///< missing actions replaced by StepWithFallback
   std::uint64_t dropped() const;
 };
 
@@ -42,6 +43,16 @@ class SimServer {
   void Handle(const protocol::RolloutStart& start, protocol::Outbox* out);
   /// One robot's action for the current step.
   void Handle(const protocol::Action& action, protocol::Outbox* out);
+  /// What the transport edge calls when a step's actions did not all arrive in time: each
+  /// missing action becomes zero, or (hold) the robot's previous action of this rollout (zero at
+  /// its first step), and the world steps. Does nothing when no rollout is running.
+  void StepWithFallback(bool hold, protocol::Outbox* out);
+  /// The step the running rollout waits for (its current t).
+  int step() const { return state_.t; }
+  /// How many of the current step's actions have arrived.
+  int actions_received() const { return num_received_; }
+  /// Whether robot r's action for the current step has arrived.
+  bool has_action(int r) const { return received_[static_cast<std::size_t>(r)]; }
 
   const sim::World& world() const { return world_; }
   const sim::WorldState& state() const { return state_; }
@@ -59,7 +70,10 @@ class SimServer {
   bool active_ = false;
   bool started_any_ = false;
   protocol::RolloutStart rollout_;
+  void Advance(protocol::Outbox* out);
+
   sim::JointAction actions_{};
+  sim::JointAction previous_{};  // each robot's last applied action of this rollout
   std::array<bool, sim::kNumRobots> received_{};
   int num_received_ = 0;
   double discount_ = 1.0;    // gamma^t of the next reward

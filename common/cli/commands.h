@@ -1,11 +1,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/config/experiment.h"
 
@@ -80,5 +82,54 @@ struct RunOptions {
 /// `dcada run`: one budgeted experiment in this process; writes DIR/metadata.json,
 /// DIR/episodes.jsonl and DIR/summary.json (last) and prints the summary as one JSON line.
 int RunRun(const RunOptions& opts, std::ostream& out);
+
+struct LaunchOptions {
+  RunOptions run;         ///< the experiment and the result directory, as for `dcada run`
+  std::string transport;  ///< Cyclone DDS XML profile (configs/transport/<name>.xml)
+  std::string world_qos;  ///< QoS profiles per channel (configs/transport/qos.pbtxt)
+  std::string team_qos;
+  std::string logger_qos;
+  std::optional<double> action_timeout_ms;
+  std::optional<int> domain;      ///< DDS domain id; default: one free on this machine
+  std::string bin_dir;            ///< the DDS executables; default: this executable's directory
+  std::optional<int> omit_robot;  ///< test hook: robot I is not started
+  double timeout_s = 0;           ///< the whole run; 0: none
+};
+/// `dcada launch`: the distributed run of one experiment: writes DIR/experiment.pbtxt, starts
+/// dcada_sim_server, four dcada_robot_agent and dcada_coordinator (logs in DIR/logs/), and
+/// supervises them: any failure, Ctrl-C or SIGTERM stops them all. On success prints
+/// DIR/summary.json as one JSON line. Writes DIR/processes.json (per-process exit, CPU time
+/// and memory) in every case once started. Returns 0 on success, 1 when a process failed,
+/// 128 + the signal when interrupted (docs/DISTRIBUTED.md).
+int RunLaunch(const LaunchOptions& opts, std::ostream& out);
+/// Adds the flags of `dcada launch` (those of `dcada run` and the distributed ones).
+void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts);
+
+struct SweepOptions {
+  std::string plan;                     ///< plan file (configs/sweeps/*.pbtxt)
+  int jobs = 1;                         ///< runs at a time (results do not depend on it)
+  std::string out;                      ///< sweep directory: runs/..., sweep.json
+  std::string shard;                    ///< "K/N": runs with index mod N == K - 1; empty: all
+  std::optional<std::uint64_t> budget;  ///< overrides the plan's budget
+  std::string command_line;             ///< recorded in sweep.json and every metadata.json
+  /// test hook: stop as on SIGINT once this many runs have finished here (0: never)
+  std::size_t stop_after_runs = 0;
+};
+/// `dcada sweep`: the runs of a plan (or a shard of it) in DIR/runs/<env>/<level>/
+/// <method>[-<ablation>]/<stress>/seed<N>/, skipping finished ones (summary.json present);
+/// progress on stderr; DIR/sweep.json (or sweep-shard-K-of-N.json) at the end; one JSON line
+/// of totals on out. Returns 0 when every run has finished, 130 when stopped by SIGINT or
+/// SIGTERM (finished runs stay; the same command resumes).
+int RunSweep(const SweepOptions& opts, std::ostream& out);
+
+struct ReportOptions {
+  std::vector<std::string> dirs;  ///< sweep directories (searched for summary.json)
+  std::string out;                ///< default: <first dir>/report
+  bool plots = true;              ///< run deploy/plots/report.py for the PNG figures
+  std::string python;             ///< default: /usr/bin/python3 when present, else python3
+};
+/// `dcada report`: report.md and one CSV per table from every summary.json under the
+/// directories; PNG figures when python3 with matplotlib is available (a warning otherwise).
+int RunReport(const ReportOptions& opts, std::ostream& out);
 
 }  // namespace dcada::cli

@@ -114,9 +114,59 @@ int main(int argc, char** argv) {
                    "seconds between progress lines on stderr (0: none)")
       ->capture_default_str();
 
+  LaunchOptions launch_opts;
+  auto* launch_cmd = app.add_subcommand(
+      "launch",
+      "the distributed run: simulator, four robot agents and coordinator as processes over "
+      "Cyclone DDS; writes the same results as run plus processes.json");
+  AddLaunchFlags(launch_cmd, &launch_opts);
+
+  SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "run the experiments of a plan (configs/sweeps/*.pbtxt) into DIR/runs/...; re-running "
+      "resumes, skipping finished runs");
+  sweep_cmd->add_option("--plan", sweep.plan, "sweep plan (protobuf text, dcada.schema.SweepPlan)")
+      ->required();
+  sweep_cmd
+      ->add_option("--jobs", sweep.jobs,
+                   "runs at a time, one thread each (results do not depend on it)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sweep_cmd
+      ->add_option("--out", sweep.out,
+                   "sweep directory: runs/<env>/<level>/<method>[-<ablation>]/<stress>/seed<N>/ "
+                   "and sweep.json")
+      ->required();
+  sweep_cmd->add_option("--shard", sweep.shard,
+                        "K/N: only the runs whose index in the plan is K-1 mod N; shards 1/N..N/N "
+                        "together are the whole sweep");
+  sweep_cmd
+      ->add_option("--budget", sweep.budget,
+                   "joint environment steps per run (overrides the plan's budget)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->footer(
+      "A run is finished when its summary.json exists. Ctrl-C or SIGTERM stops between two "
+      "rollouts: finished runs stay, the interrupted ones are redone by the same command. "
+      "Exit status 0 when every run has finished, 130 when stopped.");
+
+  ReportOptions report;
+  auto* report_cmd = app.add_subcommand(
+      "report",
+      "tables (report.md and CSV) and figures (PNG) from every summary.json under the sweep "
+      "directories");
+  report_cmd->add_option("dirs", report.dirs, "sweep directories (several are merged)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--out", report.out, "report directory (default: <first DIR>/report)");
+  report_cmd->add_flag("!--no-plots", report.plots, "write the tables only");
+  report_cmd->add_option("--python", report.python,
+                         "python3 with matplotlib for the figures (default: /usr/bin/python3)");
+
   CLI11_PARSE(app, argc, argv);
   pretrain.command_line = dcada::core::JoinCommandLine(argc, argv);
   run.command_line = pretrain.command_line;
+  sweep.command_line = pretrain.command_line;
 
   auto logger = spdlog::stderr_color_mt("dcada");
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -128,6 +178,9 @@ int main(int argc, char** argv) {
     if (rollout_cmd->parsed()) return RunRollout(rollout, std::cout);
     if (pretrain_cmd->parsed()) return RunPretrain(pretrain, std::cout);
     if (run_cmd->parsed()) return RunRun(run, std::cout);
+    if (launch_cmd->parsed()) return RunLaunch(launch_opts, std::cout);
+    if (sweep_cmd->parsed()) return RunSweep(sweep, std::cout);
+    if (report_cmd->parsed()) return RunReport(report, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "dcada: error: " << e.what() << "\n";
     return 2;

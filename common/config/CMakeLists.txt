@@ -7,12 +7,18 @@ set(DCADA_EMBEDDED_CONFIGS
   configs/stress.pbtxt
   configs/methods.pbtxt
   configs/experiments/default.pbtxt
-  configs/experiments/custom_team.pbtxt)
+  configs/experiments/custom_team.pbtxt
+  configs/transport/qos.pbtxt
+  configs/transport/loopback.xml
+  configs/transport/lossy_1.xml
+  configs/transport/lossy_5.xml
+  configs/transport/lossy_20.xml)
 dcada_embed_files("${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc" ${DCADA_EMBEDDED_CONFIGS})
 
 add_library(dcada_config
   tables.cc
   experiment.cc
+  transport.cc
   checkpoint.cc
   internal/checker.cc
   internal/convert.cc

@@ -9,6 +9,7 @@
 #include "common/config/internal/checker.h"
 #include "common/config/internal/convert.h"
 #include "common/config/internal/embedded_tables.h"
+#include "common/config/internal/transport_fields.h"
 #include "common/config/internal/validate.h"
 #include "common/config/tables.h"
 
@@ -34,6 +35,11 @@ schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   if (o.seed) c.set_seed(*o.seed);
   if (o.budget) c.set_budget(*o.budget);
   if (o.checkpoint) c.set_checkpoint(*o.checkpoint);
+  if (o.transport) c.mutable_transport()->set_profile(*o.transport);
+  if (o.world_qos) c.mutable_transport()->set_world_qos(*o.world_qos);
+  if (o.team_qos) c.mutable_transport()->set_team_qos(*o.team_qos);
+  if (o.logger_qos) c.mutable_transport()->set_logger_qos(*o.logger_qos);
+  if (o.action_timeout_ms) c.mutable_transport()->set_action_timeout_ms(*o.action_timeout_ms);
   return c;
 }
 
@@ -157,6 +163,7 @@ Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides
   e.budget = exp.UInt("budget", 1, kMaxBudget);
   e.checkpoint = SubstituteEnv(exp.String("checkpoint", Presence::kOptional), env_name);
   e.env = ResolveEnv(top, merged, kind);
+  e.transport = internal::ResolveTransport(exp.Child("transport"));
   return e;
 }
 
@@ -189,6 +196,7 @@ std::string ExperimentToText(const Experiment& experiment) {
     *c.add_robots() = internal::SuiteToProto(suite);
   }
   *c.mutable_stress_params() = internal::StressMagnitudesToProto(experiment.stress);
+  *c.mutable_transport() = internal::TransportToProto(experiment.transport);
   std::string text;
   google::protobuf::TextFormat::PrintToString(c, &text);
   return "# resolved experiment (dcada.schema.ExperimentConfig)\n" + text;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "common/config/method_params.h"
+#include "common/config/transport.h"
 #include "common/sim/params.h"
 
 namespace dcada::config {
@@ -19,8 +20,9 @@ struct Experiment {
   sim::StressParams stress;
   MethodParams method;
   std::uint64_t seed = 0;
-  std::uint64_t budget = 0;  ///< joint environment steps
-  std::string checkpoint;    ///< path of the frozen policy, "{env}" already replaced
+  std::uint64_t budget = 0;   ///< joint environment steps
+  std::string checkpoint;     ///< path of the frozen policy, "{env}" already replaced
+  TransportParams transport;  ///< DDS profile and QoS (the distributed runtime only)
   bool operator==(const Experiment&) const = default;
 };
 
@@ -36,6 +38,12 @@ struct Overrides {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> budget;
   std::optional<std::string> checkpoint;
+  // transport (--transport, --qos, --team-qos, --logger-qos, --action-timeout-ms)
+  std::optional<std::string> transport;
+  std::optional<std::string> world_qos;
+  std::optional<std::string> team_qos;
+  std::optional<std::string> logger_qos;
+  std::optional<double> action_timeout_ms;
 };
 
 /// Resolves a run: the embedded configs/experiments/default.pbtxt, then `file` (field-wise;

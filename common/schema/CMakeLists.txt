@@ -6,7 +6,9 @@ set(DCADA_SCHEMA_PROTOS
   sensors.proto
   methods.proto
   experiment.proto
-  checkpoint.proto)
+  checkpoint.proto
+  transport.proto
+  sweep_plan.proto)
 
 set(DCADA_SCHEMA_GEN_ROOT "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(DCADA_SCHEMA_GEN_DIR "${DCADA_SCHEMA_GEN_ROOT}/common/schema")

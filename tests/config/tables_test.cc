@@ -25,7 +25,12 @@ TEST(ConfigTables, EveryConfigIsEmbedded) {
                                                   "configs/stress.pbtxt",
                                                   "configs/methods.pbtxt",
                                                   "configs/experiments/default.pbtxt",
-                                                  "configs/experiments/custom_team.pbtxt"};
+                                                  "configs/experiments/custom_team.pbtxt",
+                                                  "configs/transport/qos.pbtxt",
+                                                  "configs/transport/loopback.xml",
+                                                  "configs/transport/lossy_1.xml",
+                                                  "configs/transport/lossy_5.xml",
+                                                  "configs/transport/lossy_20.xml"};
   EXPECT_EQ(EmbeddedFileNames(), expected);
   for (const std::string_view name : expected) {
     ASSERT_TRUE(EmbeddedFile(name).has_value()) << name;

@@ -56,6 +56,11 @@ std::string LocationText(const pb::TextFormat::ParseInfoTree* tree, const FieldP
 std::string FlagName(const std::string& path) {
   if (path == "method.name") return "--method";
   if (path == "method.ablation") return "--ablation";
+  if (path == "transport.profile") return "--transport";
+  if (path == "transport.world_qos") return "--qos";
+  if (path == "transport.team_qos") return "--team-qos";
+  if (path == "transport.logger_qos") return "--logger-qos";
+  if (path == "transport.action_timeout_ms") return "--action-timeout-ms";
   return "--" + path;
 }
 

@@ -1,0 +1,300 @@
+// `dcada launch`: the distributed runtime's processes for one experiment, supervised
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/cli/commands.h"
+#include "common/cli/policy_source.h"
+#include "common/core/atomic_file.h"
+#include "common/launch/domain.h"
+#include "common/launch/stop_signals.h"
+#include "common/launch/supervise.h"
+#include "common/launch/supervisor.h"
+#include "common/sim/params.h"
+
+namespace dcada::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr int kRobots = 4;
+
+config::Overrides LaunchOverrides(const LaunchOptions& opts) {
+  config::Overrides o = opts.run.experiment.ToOverrides();
+  if (!opts.run.method.empty()) o.method = opts.run.method;
+  if (!opts.run.ablation.empty()) o.ablation = opts.run.ablation;
+  if (opts.run.budget) o.budget = *opts.run.budget;
+  if (!opts.run.checkpoint.empty()) o.checkpoint = opts.run.checkpoint;
+  if (!opts.transport.empty()) o.transport = opts.transport;
+  if (!opts.world_qos.empty()) o.world_qos = opts.world_qos;
+  if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
+  if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
+  o.action_timeout_ms = opts.action_timeout_ms;
+  return o;
+}
+
+fs::path BinDir(const LaunchOptions& opts) {
+  if (!opts.bin_dir.empty()) return opts.bin_dir;
+  return fs::read_symlink("/proc/self/exe").parent_path();
+}
+
+// the executable `name` in dir; a clear error when it is not there
+std::string Executable(const fs::path& dir, const std::string& name) {
+  const fs::path exe = dir / name;
+  if (::access(exe.c_str(), X_OK) != 0) {
+    throw std::invalid_argument(
+        exe.string() + ": not found or not executable; build the distributed runtime (cmake " +
+        "--build build) or point --bin-dir at the directory that holds " + name);
+  }
+  return exe.string();
+}
+
+// the six processes of a run in start order: simulator, robots, coordinator (last)
+std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::path& run_dir,
+                                          int domain) {
+  const fs::path bin = BinDir(opts);
+  const fs::path run = fs::absolute(run_dir);
+  const auto spec = [&](const std::string& name, const std::string& exe) {
+    launch::ChildSpec s;
+    s.name = name;
+    s.argv = {Executable(bin, exe),
+              "--config",
+              (run / "experiment.pbtxt").string(),
+              "--domain",
+              std::to_string(domain),
+              "--run-dir",
+              run.string()};
+    s.log_path = run / "logs" / (name + ".log");
+    return s;
+  };
+  std::vector<launch::ChildSpec> specs{spec("sim_server", "dcada_sim_server")};
+  for (int i = 0; i < kRobots; ++i) {
+    if (opts.omit_robot && *opts.omit_robot == i) continue;
+    launch::ChildSpec robot = spec("robot" + std::to_string(i), "dcada_robot_agent");
+    robot.argv.insert(robot.argv.end(), {"--robot", std::to_string(i)});
+    specs.push_back(std::move(robot));
+  }
+  specs.push_back(spec("coordinator", "dcada_coordinator"));
+  return specs;
+}
+
+// the results of an earlier run in the same directory must not pass for this run's
+void RemoveStaleResults(const fs::path& run) {
+  for (const char* name : {"summary.json", "episodes.jsonl", "metadata.json", "processes.json"}) {
+    fs::remove(run / name);
+  }
+  fs::remove_all(run / "proc");
+  fs::create_directories(run / "logs");
+  fs::create_directories(run / "proc");
+}
+
+Json ProcessJson(const launch::ChildResult& r, const fs::path& run) {
+  Json j;
+  j["name"] = r.name;
+  j["pid"] = r.pid;
+  j["exit_status"] = r.state == launch::ChildState::kExited ? Json(r.exit_code) : Json(nullptr);
+  j["signal"] = r.state == launch::ChildState::kSignaled ? Json(launch::SignalName(r.term_signal))
+                                                         : Json(nullptr);
+  j["stopped_by_launcher"] = r.stopped;
+  j["user_cpu_s"] = r.user_cpu_s;
+  j["system_cpu_s"] = r.system_cpu_s;
+  j["max_rss_mib"] = r.max_rss_mib;
+  j["wall_s"] = r.wall_s;
+  j["log"] = (fs::path("logs") / (r.name + ".log")).string();
+  // the process's own counters, when it wrote them
+  std::ifstream proc(run / "proc" / (r.name + ".json"));
+  if (proc) {
+    try {
+      j["proc"] = Json::parse(proc);
+    } catch (const std::exception& e) {
+      j["proc_error"] = e.what();
+    }
+  }
+  return j;
+}
+
+void WriteProcessesJson(const fs::path& run, const launch::Supervisor& sup, int domain,
+                        const launch::Outcome& outcome, const std::string& message, double wall_s) {
+  Json j;
+  j["outcome"] = launch::OutcomeName(outcome.kind);
+  j["message"] = message;
+  j["domain"] = domain;
+  j["wall_s"] = wall_s;
+  j["processes"] = Json::array();
+  for (std::size_t i = 0; i < sup.size(); ++i) {
+    j["processes"].push_back(ProcessJson(sup.result(i), run));
+  }
+  core::WriteFileAtomic(run / "processes.json", j.dump(2) + "\n");
+}
+
+// "exit 0", "SIGTERM (stopped)", "SIGKILL (killed)"
+std::string ShortStatus(const launch::ChildResult& r) {
+  if (r.state == launch::ChildState::kExited) return "exit " + std::to_string(r.exit_code);
+  if (r.state == launch::ChildState::kRunning) return "running";
+  std::string text = launch::SignalName(r.term_signal);
+  if (r.killed) return text.append(" (killed)");
+  return r.stopped ? text.append(" (stopped)") : text;
+}
+
+void LogProcessTable(const launch::Supervisor& sup) {
+  spdlog::info("launch: {:<12} {:>8}  {:<18} {:>7} {:>7} {:>8}", "process", "pid", "status",
+               "user s", "sys s", "RSS MiB");
+  for (std::size_t i = 0; i < sup.size(); ++i) {
+    const launch::ChildResult& r = sup.result(i);
+    spdlog::info("launch: {:<12} {:>8}  {:<18} {:>7.2f} {:>7.2f} {:>8.1f}", r.name, r.pid,
+                 ShortStatus(r), r.user_cpu_s, r.system_cpu_s, r.max_rss_mib);
+  }
+}
+
+int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
+  constexpr int kParticipants = 2 + kRobots;
+  if (opts.domain) {
+    std::optional<launch::DomainLock> held =
+        launch::DomainLock::TryAcquire(launch::DefaultLockDir(), *opts.domain);
+    if (!held || !launch::DomainPortsFree(*opts.domain, kParticipants)) {
+      spdlog::warn(
+          "launch: DDS domain {} is in use (its ports, or another dcada launch); the "
+          "runs may meet",
+          *opts.domain);
+    }
+    if (held) *lock = std::move(*held);
+    return *opts.domain;
+  }
+  launch::DomainChoice choice = launch::ChooseDomain();
+  spdlog::info("launch: DDS domain {} chosen (its ports are free here; {} ids skipped)",
+               choice.domain, choice.skipped);
+  *lock = std::move(choice.lock);
+  return choice.domain;
+}
+
+}  // namespace
+
+void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts) {
+  AddExperimentFlags(cmd, &opts->run.experiment, /*with_seed=*/true);
+  cmd->add_option("--method", opts->run.method,
+                  "method: dcada, shared, obs_norm, random_perturb or local_ft");
+  cmd->add_option("--ablation", opts->run.ablation,
+                  "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
+  cmd->add_option("--budget", opts->run.budget, "joint environment steps of the run");
+  cmd->add_option("--checkpoint", opts->run.checkpoint,
+                  "policy checkpoint that every robot loads (default: the experiment's)");
+  cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/)")->required();
+  const auto join = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& n : names) text.append(text.empty() ? "" : ", ").append(n);
+    return text;
+  };
+  cmd->add_option("--transport", opts->transport,
+                  "Cyclone DDS profile: " + join(config::TransportProfileNames()));
+  const std::string qos = join(config::QosProfileNames());
+  cmd->add_option("--qos", opts->world_qos, "QoS profile of the world channel: " + qos);
+  cmd->add_option("--team-qos", opts->team_qos, "QoS profile of the team channel");
+  cmd->add_option("--logger-qos", opts->logger_qos, "QoS profile of the logger channel");
+  cmd->add_option("--action-timeout-ms", opts->action_timeout_ms,
+                  "how long the simulator waits for a step's actions (0: for ever)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
+      ->check(CLI::Range(0, launch::kMaxDomainId));
+  cmd->add_option("--bin-dir", opts->bin_dir,
+                  "directory of dcada_sim_server, dcada_robot_agent and dcada_coordinator "
+                  "(default: this executable's directory)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--timeout", opts->timeout_s, "stop the run after this many seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--omit-robot", opts->omit_robot,
+                  "test hook: do not start robot I (a robot that never appears)")
+      ->check(CLI::Range(0, kRobots - 1));
+  cmd->footer(
+      "Exit status 0 when every process exited with status 0 and summary.json was written; 1 "
+      "when a process failed (all are stopped; the message names it); 128 + the signal on "
+      "Ctrl-C or SIGTERM; 2 on a usage or config error. See docs/DISTRIBUTED.md.");
+}
+
+int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (opts.run.out.empty()) throw std::invalid_argument("--out: a result directory is required");
+  if (opts.domain && (*opts.domain < 0 || *opts.domain > launch::kMaxDomainId)) {
+    throw std::invalid_argument("--domain: " + std::to_string(*opts.domain) +
+                                " is out of range; allowed 0.." +
+                                std::to_string(launch::kMaxDomainId));
+  }
+  if (opts.omit_robot && (*opts.omit_robot < 0 || *opts.omit_robot >= kRobots)) {
+    throw std::invalid_argument("--omit-robot: allowed 0..3");
+  }
+  if (opts.timeout_s < 0) throw std::invalid_argument("--timeout: must not be negative");
+
+  // everything that can be wrong with the config is reported before any process starts
+  const config::Experiment exp =
+      config::LoadExperiment(opts.run.experiment.ConfigPath(), LaunchOverrides(opts));
+  // (the checkpoint is loaded to check it, then dropped: each robot loads its own copy)
+  const std::string policy_source =
+      ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.run.checkpoint.empty()).description;
+  const fs::path run = opts.run.out;
+  launch::DomainLock domain_lock;
+  const int domain = ChooseDomainId(opts, &domain_lock);
+  const std::vector<launch::ChildSpec> specs = ChildSpecs(opts, run, domain);
+  if (opts.omit_robot) {
+    spdlog::info("launch: robot{} is not started (--omit-robot)", *opts.omit_robot);
+  }
+  RemoveStaleResults(run);
+  core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
+  spdlog::info(
+      "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "
+      "processes on domain {} -> {}",
+      sim::EnvName(exp.env.kind), exp.level, exp.method.name, exp.method.ablation, exp.stress.name,
+      exp.seed, exp.budget, policy_source, exp.transport.profile, specs.size(), domain,
+      run.string());
+
+  // start and supervise; Ctrl-C and SIGTERM stop the children in order
+  const launch::StopSignals signals;
+  launch::Supervisor sup;
+  for (const launch::ChildSpec& spec : specs) {
+    const std::size_t i = sup.Start(spec);
+    spdlog::info("launch: started {} (pid {}), log {}", spec.name, sup.result(i).pid,
+                 spec.log_path.string());
+  }
+  launch::SupervisePolicy policy;
+  policy.primary = specs.size() - 1;
+  if (opts.timeout_s > 0) {
+    constexpr double kLongest = 1e9;  // seconds: "none" in practice, and no overflow
+    policy.timeout = std::chrono::milliseconds(
+        static_cast<std::int64_t>(std::min(opts.timeout_s, kLongest) * 1000));
+  }
+  policy.stop_requested = [] { return launch::StopSignals::Received(); };
+  const launch::Outcome outcome = launch::Supervise(&sup, policy);
+
+  // a run is finished only with summary.json from the coordinator
+  std::string message = launch::Explain(outcome, sup, policy);
+  const fs::path summary_file = run / "summary.json";
+  const bool summary_ok = outcome.ok() && fs::exists(summary_file);
+  if (outcome.ok() && !summary_ok) {
+    message = "every process exited with status 0, but " + summary_file.string() + " is missing";
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  WriteProcessesJson(run, sup, domain, outcome, message, wall_s);
+  LogProcessTable(sup);
+  if (!summary_ok) {
+    spdlog::error("launch: failed: {}", message);
+    spdlog::error("launch: logs in {}", (run / "logs").string());
+    return outcome.kind == launch::Outcome::Kind::kInterrupted ? 128 + outcome.signal : 1;
+  }
+  std::ifstream summary(summary_file);
+  out << Json::parse(summary).dump() << "\n";
+  spdlog::info(
+      "launch: finished in {:.1f} s; results in {} (summary.json, episodes.jsonl, "
+      "metadata.json, processes.json, logs/)",
+      wall_s, run.string());
+  return 0;
+}
+
+}  // namespace dcada::cli

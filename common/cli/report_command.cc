@@ -1,0 +1,193 @@
+#include <spawn.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/cli/commands.h"
+#include "common/cli/policy_source.h"
+#include "common/config/tables.h"
+#include "common/core/atomic_file.h"
+#include "common/sweep/report.h"
+#include "common/sweep/run_record.h"
+
+extern char** environ;
+
+namespace dcada::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr int kNoMatplotlib = 3;  // deploy/plots/report.py's exit status without matplotlib
+
+// the figures deploy/plots/report.py writes, in the order report.md shows them
+const std::vector<std::pair<std::string, std::string>>& Figures() {
+  static const std::vector<std::pair<std::string, std::string>> figures{
+      {"reward_vs_level.png", "Reward vs heterogeneity level (clean), per environment"},
+      {"success_vs_level.png", "Success rate vs heterogeneity level (clean)"},
+      {"reward_heatmap.png", "Reward heatmaps: method x level"},
+      {"success_heatmap.png", "Success-rate heatmaps: method x level"},
+      {"h3_bars.png", "Reward per method at H3 (clean)"},
+      {"threshold_curves.png", "H3 threshold sensitivity"}};
+  return figures;
+}
+
+// runs argv[0] (looked up on PATH) and waits; its exit status, or 127 when it cannot start
+int Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 127;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// the PNG figures from the CSV files; a warning (not an error) says why there are none
+void Plot(const ReportOptions& opts, const fs::path& dir) {
+  const auto script = FindCheckpoint("deploy/plots/report.py");
+  if (!script) {
+    spdlog::warn("report: deploy/plots/report.py not found (set DCADA_HOME); no figures");
+    return;
+  }
+  std::string python = opts.python;
+  if (python.empty()) python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const int rc =
+      Spawn({python, script->string(), "--csv-dir", dir.string(), "--out", dir.string()});
+  if (rc == 0) return;
+  if (rc == kNoMatplotlib) {
+    spdlog::warn(
+        "report: {} has no matplotlib (Debian: apt-get install python3-matplotlib); tables "
+        "written, no figures",
+        python);
+  } else if (rc == 127) {
+    spdlog::warn("report: cannot run {}; tables written, no figures", python);
+  } else {
+    spdlog::warn("report: {} {} exited with status {}; tables written, figures may be missing",
+                 python, script->string(), rc);
+  }
+}
+
+// "main (complete)" for each sweep.json at the top of the directories
+std::vector<std::string> SweepNames(const std::vector<fs::path>& dirs) {
+  std::vector<std::string> names;
+  for (const fs::path& dir : dirs) {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string f = entry.path().filename().string();
+      if (f.starts_with("sweep") && entry.path().extension() == ".json") {
+        files.push_back(entry.path());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      std::ifstream in(file);
+      const Json j = Json::parse(in, nullptr, /*allow_exceptions=*/false);
+      if (!j.is_object() || !j.contains("plan")) continue;
+      std::string name = j["plan"].value("name", file.filename().string());
+      if (j["shard"].is_string()) name.append(" shard ").append(j["shard"].get<std::string>());
+      name.append(" (").append(j.value("status", "?")).append(")");
+      names.push_back(std::move(name));
+    }
+  }
+  return names;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) {
+    if (!text.empty()) text.append(", ");
+    text.append(item);
+  }
+  return text;
+}
+
+}  // namespace
+
+int RunReport(const ReportOptions& opts, std::ostream& out) {
+  if (opts.dirs.empty()) throw std::invalid_argument("report: give at least one sweep directory");
+  std::vector<fs::path> dirs(opts.dirs.begin(), opts.dirs.end());
+  const sweep::RecordSet set = sweep::LoadRunRecords(dirs);
+  if (set.runs.empty()) {
+    throw std::runtime_error("report: no summary.json under " + Join(opts.dirs));
+  }
+
+  // the count thresholds go up to the environment's packages and victims
+  sweep::ReportSettings settings;
+  settings.max_count["warehouse"] =
+      config::LoadEnvParams(sim::EnvKind::kWarehouse).warehouse.num_packages;
+  settings.max_count["search_rescue"] =
+      config::LoadEnvParams(sim::EnvKind::kSearchRescue).search_rescue.num_victims;
+  const sweep::Report report = sweep::BuildReport(set.runs, settings);
+
+  std::set<std::uint64_t> budgets;
+  for (const sweep::RunRecord& r : set.runs) budgets.insert(r.budget);
+  std::vector<std::string> budget_names;
+  for (const std::uint64_t b : budgets) budget_names.push_back(std::to_string(b));
+  if (budgets.size() > 1) {
+    spdlog::warn("report: the runs have different budgets ({}); the tables mix them",
+                 Join(budget_names));
+  }
+
+  // a fresh set of tables and figures in the report directory
+  const fs::path dir = opts.out.empty() ? dirs.front() / "report" : fs::path(opts.out);
+  fs::create_directories(dir);
+  for (const std::string& name : sweep::ReportTableNames()) fs::remove(dir / (name + ".csv"));
+  for (const auto& [file, caption] : Figures()) fs::remove(dir / file);
+  Json tables = Json::array();
+  for (const sweep::Table& t : report.csv) {
+    core::WriteFileAtomic(dir / (t.name + ".csv"), sweep::RenderCsv(t));
+    tables.push_back(t.name + ".csv");
+  }
+  if (opts.plots) Plot(opts, dir);
+  std::vector<std::pair<std::string, std::string>> figures;
+  Json figure_names = Json::array();
+  for (const auto& fig : Figures()) {
+    if (!fs::exists(dir / fig.first)) continue;
+    figures.push_back(fig);
+    figure_names.push_back(fig.first);
+  }
+
+  std::vector<std::string> preamble;
+  std::string sources = std::to_string(set.runs.size());
+  sources.append(" runs from ").append(Join(opts.dirs));
+  if (set.duplicates > 0) {
+    sources.append(" (")
+        .append(std::to_string(set.duplicates))
+        .append(" found again in another directory and counted once)");
+  }
+  sources.append("; budget ").append(Join(budget_names)).append(" joint steps per run.");
+  if (budgets.size() > 1) sources.append(" **The budgets differ; the tables mix them.**");
+  preamble.push_back(std::move(sources));
+  const std::vector<std::string> sweeps = SweepNames(dirs);
+  if (!sweeps.empty()) preamble.push_back("Sweeps: " + Join(sweeps) + ".");
+  preamble.push_back(
+      "Each cell aggregates one value per run (seed): the run's mean over its counted nominal "
+      "episodes. ± is the sample standard deviation over seeds. Every table is also a CSV file "
+      "in this directory (six decimals).");
+  const fs::path md = dir / "report.md";
+  core::WriteFileAtomic(md, sweep::RenderMarkdown(report, preamble, figures));
+  spdlog::info("report: {} runs, {} tables, {} figures -> {}", set.runs.size(), tables.size(),
+               figures.size(), md.string());
+
+  Json line;
+  line["report"] = md.string();
+  line["runs"] = set.runs.size();
+  line["duplicates"] = set.duplicates;
+  line["tables"] = tables;
+  line["figures"] = figure_names;
+  out << line.dump() << "\n";
+  return 0;
+}
+
+}  // namespace dcada::cli

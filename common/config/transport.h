@@ -1,0 +1,51 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dcada::config {
+
+enum class Reliability { kReliable, kBestEffort };
+enum class Durability { kVolatile, kTransientLocal };
+
+/// A named QoS profile of configs/transport/qos.pbtxt, applied to every writer and reader of a
+/// channel.
+struct QosProfile {
+  std::string name;
+  Reliability reliability = Reliability::kReliable;
+  int history_depth = 10;  ///< keep-last depth; 0 means keep-all
+  Durability durability = Durability::kVolatile;
+  double deadline_ms = 0;          ///< 0: none
+  double liveliness_lease_ms = 0;  ///< automatic liveliness; 0: infinite
+  double latency_budget_ms = 0;
+  double max_blocking_ms = 1000;
+  bool operator==(const QosProfile&) const = default;
+};
+
+/// What the simulator applies for a robot whose action did not arrive in time.
+enum class Fallback { kZero, kHold };
+
+/// The `transport` section of an experiment: used by the distributed runtime only.
+struct TransportParams {
+  std::string profile;  ///< Cyclone DDS XML profile configs/transport/<profile>.xml
+  QosProfile world, team, logger;
+  double action_timeout_ms = 0;  ///< 0: wait for every action (up to robot_timeout_s)
+  Fallback fallback = Fallback::kHold;
+  double robot_timeout_s = 10;
+  double discovery_timeout_s = 20;
+  double stall_timeout_s = 30;
+  bool operator==(const TransportParams&) const = default;
+};
+
+/// Names of the shipped Cyclone DDS profiles (configs/transport/*.xml), sorted.
+std::vector<std::string> TransportProfileNames();
+/// The XML text of a profile; throws ConfigError naming the allowed profiles when unknown.
+std::string_view TransportProfileXml(std::string_view name);
+/// Names of the QoS profiles in the order of configs/transport/qos.pbtxt.
+std::vector<std::string> QosProfileNames();
+/// A QoS profile; throws ConfigError naming the allowed profiles when unknown.
+QosProfile LoadQosProfile(std::string_view name);
+std::string_view FallbackName(Fallback fallback);
+
+}  // namespace dcada::config

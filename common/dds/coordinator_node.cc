@@ -1,0 +1,264 @@
+// the coordinator's DDS edge: RolloutReport and ProcessStatus in; RolloutStart, the four team
+// topics and RunControl out. It has no reader of observations or actions: they cannot reach it.
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <map>
+#include <utility>
+
+#include "common/cli/policy_source.h"
+#include "common/core/atomic_file.h"
+#include "common/dds/node_base.h"
+#include "common/dds/wire.h"
+#include "common/runtime/results.h"
+#include "coordinator/coordinator.h"
+
+namespace dcada::dds {
+namespace {
+
+using internal::Clock;
+using PeerKey = std::pair<int, int>;  // (role, robot)
+
+// what the policy source of summary.json says; the coordinator never loads the policy
+std::string PolicyDescription(const config::Experiment& exp) {
+  if (const auto path = cli::FindCheckpoint(exp.checkpoint)) return "checkpoint " + path->string();
+  return "random-init(seed=" + std::to_string(exp.seed) + ")";
+}
+
+class CoordinatorNode : internal::NodeBase {
+ public:
+  explicit CoordinatorNode(const NodeOptions& options)
+      : NodeBase(options, Role::kCoordinator),
+        coordinator_(coord::CoordinatorConfig::From(options.experiment)) {
+    const dds_entity_t p = participant_.get();
+    start_writer_ = std::make_unique<Writer>(
+        p, MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic), world_qos_.get());
+    announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, kAnnounceTopic);
+    return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, kReturnTopic);
+    decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, kDecisionTopic);
+    event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, kEventTopic);
+    control_writer_ = std::make_unique<Writer>(p, control_topic_, control_qos_.get());
+    report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic),
+                                logger_qos_.get(), [this](const void* s) { OnReport(s); });
+    status_reader_ =
+        MakeReader(status_topic_, control_qos_.get(), [this](const void* s) { OnStatus(s); });
+  }
+
+  NodeCounters Run() {
+    WaitForPeers(
+        [this] {
+          for (const Writer* w : TeamWriters()) {
+            if (w->matched() < protocol::kNumRobots) return false;
+          }
+          return start_writer_->matched() >= 1 && report_reader_->matched() >= 1 &&
+                 control_writer_->matched() >= protocol::kNumRobots + 1 &&
+                 Missing(internal::kStateReady).empty();
+        },
+        [this] { return "not ready: " + Missing(internal::kStateReady); });
+    const Clock::time_point start = Clock::now();
+    std::unique_lock<std::mutex> lock(mu_);
+    spdlog::info("coordinator: every process is ready; starting the run");
+    last_report_ = Clock::now();
+    Guarded([this] {
+      coordinator_.Start(&out_);
+      Flush();
+    });
+    const auto stall = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(transport_.stall_timeout_s));
+    Clock::time_point next_progress = Clock::now() + std::chrono::seconds(5);
+    while (error_.empty() && !coordinator_.finished()) {
+      const Clock::time_point now = Clock::now();
+      if (now - last_report_ > stall) {
+        FailLocked("no rollout finished for " +
+                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) + " s after " +
+                   std::to_string(coordinator_.log().steps_used) + " steps");
+        break;
+      }
+      if (now >= next_progress) {
+        next_progress = now + std::chrono::seconds(5);
+        const double secs = std::chrono::duration<double>(now - start).count();
+        const double rate = static_cast<double>(coordinator_.log().steps_used) / secs;
+        const double left =
+            static_cast<double>(options_.experiment.budget - coordinator_.log().steps_used);
+        spdlog::info("coordinator: {}/{} steps, {} nominal episodes, {:.0f} steps/s, ETA {:.0f} s",
+                     coordinator_.log().steps_used, options_.experiment.budget,
+                     coordinator_.log().nominal_episodes, rate, rate > 0 ? left / rate : 0.0);
+      }
+      cv_.wait_for(lock, std::chrono::milliseconds(200));
+    }
+    if (!error_.empty()) {
+      TellOthers(internal::kControlAbort);
+      Abort();
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    TellOthers(internal::kControlEnd);
+    lock.unlock();
+
+    // every process's final counters, for summary.json
+    const bool all = WaitUntil(
+        [this] {
+          std::lock_guard<std::mutex> relock(mu_);
+          return Missing(internal::kStateFinal).empty() || !error_.empty();
+        },
+        std::chrono::seconds(10));
+    lock.lock();
+    if (!error_.empty()) Abort();
+    if (!all) {
+      spdlog::warn("coordinator: no final counters from {}", Missing(internal::kStateFinal));
+    }
+    WriteResults(seconds);
+    counters_.written = start_writer_->written() + control_writer_->written();
+    for (const Writer* w : TeamWriters()) counters_.written += w->written();
+    counters_.dropped = coordinator_.stats().dropped();
+    lock.unlock();
+    Finish();
+    return counters_;
+  }
+
+ private:
+  std::unique_ptr<Writer> TeamWriter(const dds_topic_descriptor_t* desc, const char* name) {
+    const dds_entity_t p = participant_.get();
+    return std::make_unique<Writer>(p, MakeTopic(p, desc, name), team_qos_.get());
+  }
+  std::array<const Writer*, 4> TeamWriters() const {
+    return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),
+            event_writer_.get()};
+  }
+
+  void Guarded(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      FailLocked(e.what());
+    }
+  }
+
+  void TellOthers(std::uint8_t kind) {
+    dcada_dds_RunControl c{};
+    c.kind = kind;
+    c.rollouts = static_cast<std::uint32_t>(coordinator_.log().rollouts.size());
+    try {
+      control_writer_->Write(&c);
+    } catch (const std::exception& e) {
+      spdlog::warn("coordinator: could not send the run control: {}", e.what());
+    }
+  }
+
+  // the processes (of five) whose latest state is not at least `state`, e.g. "robot 3"
+  std::string Missing(std::uint8_t state) const {
+    std::string s;
+    std::vector<PeerKey> expected{{0, -1}};
+    for (int r = 0; r < protocol::kNumRobots; ++r) expected.emplace_back(1, r);
+    for (const PeerKey& key : expected) {
+      const auto it = peers_.find(key);
+      if (it != peers_.end() && it->second.state >= state) continue;
+      if (!s.empty()) s.append(", ");
+      s.append(internal::NodeName(static_cast<Role>(key.first), key.second));
+    }
+    return s;
+  }
+
+  void OnReport(const void* sample) {
+    Guard([&] {
+      ++counters_.received;
+      protocol::RolloutReport m;
+      if (!FromWire(*static_cast<const dcada_dds_RolloutReport*>(sample), &m)) {
+        ++counters_.malformed;
+        return;
+      }
+      last_report_ = Clock::now();
+      coordinator_.Handle(m, &out_);
+      Flush();
+      if (coordinator_.finished()) cv_.notify_all();
+    });
+  }
+
+  void OnStatus(const void* sample) {
+    Guard([&] {
+      const auto& s = *static_cast<const dcada_dds_ProcessStatus*>(sample);
+      if (s.role > 1 || s.robot < -1 || s.robot >= protocol::kNumRobots) {
+        ++counters_.malformed;
+        return;
+      }
+      peers_[{s.role, s.robot}] = s;
+      if (s.state == internal::kStateFailed) {
+        FailLocked(internal::NodeName(static_cast<Role>(s.role), s.robot) +
+                   " failed (see its log)");
+      }
+    });
+  }
+
+  void Flush() {
+    for (const protocol::Message& msg : out_) {
+      std::visit([this](const auto& m) { Send(m); }, msg);
+    }
+    out_.clear();
+  }
+  void Send(const protocol::RolloutStart& m) { SendAs<dcada_dds_RolloutStart>(m, *start_writer_); }
+  void Send(const protocol::RolloutAnnounce& m) {
+    SendAs<dcada_dds_RolloutAnnounce>(m, *announce_writer_);
+  }
+  void Send(const protocol::RolloutReturn& m) {
+    SendAs<dcada_dds_RolloutReturn>(m, *return_writer_);
+  }
+  void Send(const protocol::DecisionResult& m) {
+    SendAs<dcada_dds_DecisionResult>(m, *decision_writer_);
+  }
+  void Send(const protocol::TeamEvent& m) { SendAs<dcada_dds_TeamEvent>(m, *event_writer_); }
+  template <class T>
+  void Send(const T&) {
+    ++counters_.dropped;  // the coordinator sends nothing else
+  }
+  template <class Wire, class Msg>
+  void SendAs(const Msg& m, Writer& w) {
+    Wire s{};
+    ToWire(m, &s);
+    w.Write(&s);
+  }
+
+  void WriteResults(double seconds) {
+    const config::Experiment& exp = options_.experiment;
+    const coord::RunLog& log = coordinator_.log();
+    runtime::RunSummary s = runtime::Summarize(exp, log);
+    s.short_rollout_steps = coordinator_.short_rollout_steps();
+    s.policy_source = PolicyDescription(exp);
+    s.dropped_coordinator = coordinator_.stats().dropped();
+    for (const auto& [key, st] : peers_) {
+      if (key.first == 0) {
+        s.dropped_simulator = st.dropped;
+      } else {
+        s.dropped_robots += st.dropped;
+        s.gradient_updates[static_cast<std::size_t>(key.second)] = st.gradient_updates;
+      }
+    }
+    s.wall_seconds = seconds;
+    s.steps_per_second = seconds > 0.0 ? static_cast<double>(log.steps_used) / seconds : 0.0;
+    runtime::RunInfo info;
+    info.command_line = options_.command_line;
+    info.policy_source = s.policy_source;
+    const std::filesystem::path& dir = options_.run_dir;
+    std::filesystem::create_directories(dir);
+    core::WriteFileAtomic(dir / "metadata.json", runtime::MetadataJson(exp, info));
+    core::WriteFileAtomic(dir / "episodes.jsonl", runtime::EpisodesJsonl(exp.env.kind, log));
+    core::WriteFileAtomic(dir / "summary.json", runtime::SummaryJson(s));
+    spdlog::info("coordinator: {} nominal episodes in {:.1f} s ({:.0f} steps/s); results in {}",
+                 s.episodes, seconds, s.steps_per_second, dir.string());
+  }
+
+  coord::Coordinator coordinator_;
+  std::unique_ptr<Writer> start_writer_, announce_writer_, return_writer_, decision_writer_,
+      event_writer_, control_writer_;
+  std::unique_ptr<Reader> report_reader_, status_reader_;
+  std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
+  protocol::Outbox out_;
+  Clock::time_point last_report_ = Clock::now();
+};
+
+}  // namespace
+
+NodeCounters RunCoordinatorNode(const NodeOptions& options) {
+  CoordinatorNode node(options);
+  return node.Run();
+}
+
+}  // namespace dcada::dds

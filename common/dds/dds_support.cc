@@ -1,0 +1,150 @@
+#include "common/dds/dds_support.h"
+
+#include <stdexcept>
+#include <thread>
+
+namespace dcada::dds {
+namespace {
+
+dds_duration_t Ms(double ms) { return static_cast<dds_duration_t>(ms * 1e6); }
+
+}  // namespace
+
+dds_return_t Check(dds_return_t ret, std::string_view what) {
+  if (ret >= 0) return ret;
+  std::string msg(what);
+  msg.append(": ").append(dds_strretcode(ret));
+  throw std::runtime_error(msg);
+}
+
+Entity& Entity::operator=(Entity&& other) noexcept {
+  if (this != &other) {
+    Reset();
+    e_ = other.e_;
+    other.e_ = 0;
+  }
+  return *this;
+}
+
+void Entity::Reset() {
+  if (e_ > 0) dds_delete(e_);
+  e_ = 0;
+}
+
+QosPtr MakeQos(const config::QosProfile& p) {
+  QosPtr q(dds_create_qos(), dds_delete_qos);
+  if (p.reliability == config::Reliability::kReliable) {
+    dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, Ms(p.max_blocking_ms));
+  } else {
+    dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  }
+  if (p.history_depth == 0) {
+    dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  } else {
+    dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, p.history_depth);
+  }
+  dds_qset_durability(q.get(), p.durability == config::Durability::kVolatile
+                                   ? DDS_DURABILITY_VOLATILE
+                                   : DDS_DURABILITY_TRANSIENT_LOCAL);
+  // 0 means "none": a zero deadline has crashed Cyclone (upstream issue 1609)
+  dds_qset_deadline(q.get(), p.deadline_ms > 0.0 ? Ms(p.deadline_ms) : DDS_INFINITY);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC,
+                      p.liveliness_lease_ms > 0.0 ? Ms(p.liveliness_lease_ms) : DDS_INFINITY);
+  dds_qset_latency_budget(q.get(), Ms(p.latency_budget_ms));
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
+  // no node reads what it writes itself (the coordinator both writes and reads ProcessStatus);
+  // local delivery would also run a listener inside dds_write, under the node's lock
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
+QosPtr ControlQos() {
+  config::QosProfile p;
+  p.reliability = config::Reliability::kReliable;
+  p.history_depth = 1;
+  p.durability = config::Durability::kTransientLocal;
+  p.max_blocking_ms = 1000;
+  return MakeQos(p);
+}
+
+Participant::Participant(std::uint32_t domain_id, std::string_view profile_xml) {
+  const std::string xml(profile_xml);
+  domain_ = Entity(Check(dds_create_domain(domain_id, xml.c_str()), "creating the DDS domain"));
+  participant_ = Entity(
+      Check(dds_create_participant(domain_id, nullptr, nullptr), "creating the DDS participant"));
+}
+
+void Participant::Reset() {
+  participant_.Reset();
+  domain_.Reset();
+}
+
+dds_entity_t MakeTopic(dds_entity_t participant, const dds_topic_descriptor_t* desc,
+                       const std::string& name) {
+  return Check(dds_create_topic(participant, desc, name.c_str(), nullptr, nullptr),
+               "creating topic " + name);
+}
+
+Reader::Reader(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos,
+               Callback on_sample)
+    : on_sample_(std::move(on_sample)) {
+  dds_listener_t* listener = dds_create_listener(this);
+  dds_lset_data_available(listener, &Reader::OnData);
+  const dds_entity_t r = dds_create_reader(participant, topic, qos, listener);
+  dds_delete_listener(listener);
+  reader_ = Entity(Check(r, "creating a reader"));
+}
+
+void Reader::OnData(dds_entity_t reader, void* arg) {
+  auto* self = static_cast<Reader*>(arg);
+  constexpr int kBatch = 16;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      ++self->taken_;
+      self->on_sample_(samples[i]);
+    }
+    dds_return_loan(reader, samples, n);
+    if (n < kBatch) break;
+  }
+}
+
+std::uint32_t Reader::matched() const {
+  dds_subscription_matched_status_t st{};
+  if (dds_get_subscription_matched_status(reader_.get(), &st) < 0) return 0;
+  return st.current_count;
+}
+
+Writer::Writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos)
+    : writer_(Check(dds_create_writer(participant, topic, qos, nullptr), "creating a writer")) {}
+
+void Writer::Write(const void* sample) {
+  Check(dds_write(writer_.get(), sample), "writing a sample");
+  ++written_;
+}
+
+std::uint32_t Writer::matched() const {
+  dds_publication_matched_status_t st{};
+  if (dds_get_publication_matched_status(writer_.get(), &st) < 0) return 0;
+  return st.current_count;
+}
+
+bool Writer::WaitForAcks(std::chrono::milliseconds timeout) {
+  return dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+}
+
+bool WaitUntil(const std::function<bool()>& ready, std::chrono::duration<double> timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+}  // namespace dcada::dds

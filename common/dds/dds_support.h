@@ -1,0 +1,107 @@
+#pragma once
+// The thin layer over Cyclone DDS's C API that the three nodes share: errors, a participant in
+// its own domain, QoS from a config profile, topics, readers with a data-available callback,
+// writers and match counting. No dcada protocol logic lives here.
+
+#include <dds/dds.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "common/config/transport.h"
+
+namespace dcada::dds {
+
+/// Throws std::runtime_error("<what>: <Cyclone's reason>") when ret is negative.
+dds_return_t Check(dds_return_t ret, std::string_view what);
+
+/// A DDS entity deleted on destruction (deleting a participant deletes its children and waits
+/// for their running listeners).
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  Entity(Entity&& other) noexcept : e_(other.e_) { other.e_ = 0; }
+  Entity& operator=(Entity&& other) noexcept;
+  ~Entity() { Reset(); }
+  void Reset();
+  dds_entity_t get() const { return e_; }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+using QosPtr = std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)>;
+
+/// Every policy of the profile set explicitly (Cyclone's reader and writer defaults differ).
+QosPtr MakeQos(const config::QosProfile& profile);
+/// The fixed QoS of the control plane (ProcessStatus, RunControl): reliable, transient-local,
+/// keep-last 1 per instance, so a late joiner still sees the latest state of every process.
+QosPtr ControlQos();
+
+/// A domain created from a transport profile's XML with the run's domain id, and one
+/// participant in it. Nothing else of the machine's DDS configuration is used.
+class Participant {
+ public:
+  Participant(std::uint32_t domain_id, std::string_view profile_xml);
+  dds_entity_t get() const { return participant_.get(); }
+  /// Deletes the participant (and every reader, writer and topic of it), then the domain.
+  void Reset();
+
+ private:
+  Entity domain_;
+  Entity participant_;
+};
+
+/// Creates the topic `name` of the generated type `desc`.
+dds_entity_t MakeTopic(dds_entity_t participant, const dds_topic_descriptor_t* desc,
+                       const std::string& name);
+
+/// A reader whose listener hands every valid sample (as the generated C type) to on_sample,
+/// on Cyclone's receive thread. Samples are taken with loans, so nothing is copied twice.
+class Reader {
+ public:
+  using Callback = std::function<void(const void* sample)>;
+  Reader(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos, Callback on_sample);
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  dds_entity_t get() const { return reader_.get(); }
+  /// Publications matched now.
+  std::uint32_t matched() const;
+  std::uint64_t taken() const { return taken_.load(); }
+
+ private:
+  static void OnData(dds_entity_t reader, void* arg);
+  Callback on_sample_;
+  std::atomic<std::uint64_t> taken_{0};
+  Entity reader_;
+};
+
+class Writer {
+ public:
+  Writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos);
+  dds_entity_t get() const { return writer_.get(); }
+  /// Throws on a transport error (a reliable writer blocked beyond max_blocking_ms included).
+  void Write(const void* sample);
+  /// Subscriptions matched now.
+  std::uint32_t matched() const;
+  /// Waits until every matched reader has acknowledged what was written.
+  bool WaitForAcks(std::chrono::milliseconds timeout);
+  std::uint64_t written() const { return written_; }
+
+ private:
+  Entity writer_;
+  std::uint64_t written_ = 0;
+};
+
+/// Polls ready() every few milliseconds until it is true (returns true) or timeout passes.
+bool WaitUntil(const std::function<bool()>& ready, std::chrono::duration<double> timeout);
+
+}  // namespace dcada::dds

@@ -1,0 +1,159 @@
+#include "common/dds/node_base.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace dcada::dds {
+
+std::string ObservationTopic(int robot) {
+  return "dcada_world_observation_r" + std::to_string(robot);
+}
+
+namespace internal {
+
+std::string NodeName(Role role, int robot) {
+  switch (role) {
+    case Role::kSimulator:
+      return "simulator";
+    case Role::kRobot:
+      return "robot " + std::to_string(robot);
+    case Role::kCoordinator:
+      break;
+  }
+  return "coordinator";
+}
+
+NodeBase::NodeBase(const NodeOptions& options, Role role)
+    : options_(options),
+      transport_(options.experiment.transport),
+      role_(role),
+      name_(NodeName(role, options.robot)),
+      participant_(options.domain, config::TransportProfileXml(transport_.profile)),
+      world_qos_(MakeQos(transport_.world)),
+      team_qos_(MakeQos(transport_.team)),
+      logger_qos_(MakeQos(transport_.logger)),
+      control_qos_(ControlQos()) {
+  status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc, kStatusTopic);
+  control_topic_ = MakeTopic(participant_.get(), &dcada_dds_RunControl_desc, kControlTopic);
+  status_writer_ = std::make_unique<Writer>(participant_.get(), status_topic_, control_qos_.get());
+}
+
+NodeBase::~NodeBase() {
+  // the participant goes first: its listeners stop before the node's members do
+  participant_.Reset();
+}
+
+void NodeBase::Guard(const std::function<void()>& f) {
+  std::lock_guard<std::mutex> lock(mu_);
+  last_message_ = Clock::now();
+  if (!error_.empty()) return;
+  try {
+    f();
+  } catch (const std::exception& e) {
+    FailLocked(e.what());
+  }
+}
+
+void NodeBase::FailLocked(const std::string& message) {
+  if (error_.empty()) error_ = message;
+  cv_.notify_all();
+}
+
+void NodeBase::PublishStatus(std::uint8_t state) {
+  dcada_dds_ProcessStatus s{};
+  s.role = static_cast<std::uint8_t>(role_);
+  s.robot = role_ == Role::kRobot ? options_.robot : -1;
+  s.state = state;
+  s.pid = static_cast<std::uint32_t>(getpid());
+  const NodeCounters& c = counters_;
+  s.received = c.received;
+  s.observations = c.observations;
+  s.foreign_observations = c.foreign_observations;
+  s.actions = c.actions;
+  s.dropped = c.dropped + c.malformed;
+  s.gradient_updates = c.gradient_updates;
+  s.accepted_updates = c.accepted_updates;
+  s.perturbations = c.perturbations;
+  s.steps = c.steps;
+  s.fallback_actions = c.fallback_actions;
+  s.late_actions = c.late_actions;
+  s.rtt_p50_us = c.rtt_p50_us;
+  s.rtt_p99_us = c.rtt_p99_us;
+  s.rtt_max_us = c.rtt_max_us;
+  status_writer_->Write(&s);
+}
+
+void NodeBase::ListenForControl() {
+  control_reader_ = std::make_unique<Reader>(
+      participant_.get(), control_topic_, control_qos_.get(), [this](const void* sample) {
+        const auto& m = *static_cast<const dcada_dds_RunControl*>(sample);
+        std::lock_guard<std::mutex> lock(mu_);
+        if (m.kind == kControlEnd) {
+          ended_ = true;
+          cv_.notify_all();
+        } else if (m.kind == kControlAbort) {
+          FailLocked("the coordinator aborted the run");
+        }
+      });
+}
+
+void NodeBase::WaitForPeers(const std::function<bool()>& ready,
+                            const std::function<std::string()>& describe) {
+  const auto timeout = std::chrono::duration<double>(transport_.discovery_timeout_s);
+  const bool ok = WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(mu_);
+        return !error_.empty() || ready();
+      },
+      timeout);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!error_.empty()) Abort();
+  }
+  if (!ok) {
+    std::string msg = name_;
+    msg.append(": not every peer appeared within ")
+        .append(std::to_string(static_cast<int>(transport_.discovery_timeout_s)))
+        .append(" s (")
+        .append(describe())
+        .append(")");
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      FailLocked(msg);
+    }
+    Abort();
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  PublishStatus(kStateReady);
+  last_message_ = Clock::now();
+  spdlog::info("{}: every peer matched; ready", name_);
+}
+
+void NodeBase::Finish() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    PublishStatus(kStateFinal);
+  }
+  status_writer_->WaitForAcks(std::chrono::milliseconds(2000));
+}
+
+void NodeBase::Abort() {
+  std::string error;
+  {
+    // the lock may be held by the caller's scope in WaitForPeers: error_ is read unlocked
+    // there only after it was set
+    error = error_;
+  }
+  try {
+    PublishStatus(kStateFailed);
+    status_writer_->WaitForAcks(std::chrono::milliseconds(500));
+  } catch (const std::exception&) {
+    // the failure being reported matters more than the report
+  }
+  throw std::runtime_error(error);
+}
+
+}  // namespace internal
+}  // namespace dcada::dds

@@ -1,0 +1,126 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <nlohmann/json.hpp>
+
+#include "common/config/config_error.h"
+#include "common/core/atomic_file.h"
+#include "common/core/build_info.h"
+#include "common/dds/node.h"
+#include "common/dds/node_base.h"
+
+namespace dcada::dds {
+namespace {
+
+std::string FileName(Role role, int robot) {
+  switch (role) {
+    case Role::kSimulator:
+      return "sim_server";
+    case Role::kRobot:
+      return "robot" + std::to_string(robot);
+    case Role::kCoordinator:
+      break;
+  }
+  return "coordinator";
+}
+
+nlohmann::ordered_json CountersJson(const NodeCounters& c) {
+  return {{"received", c.received},
+          {"observations", c.observations},
+          {"foreign_observations", c.foreign_observations},
+          {"actions", c.actions},
+          {"dropped", c.dropped},
+          {"malformed", c.malformed},
+          {"gradient_updates", c.gradient_updates},
+          {"accepted_updates", c.accepted_updates},
+          {"perturbations", c.perturbations},
+          {"steps", c.steps},
+          {"fallback_actions", c.fallback_actions},
+          {"late_actions", c.late_actions},
+          {"step_rtt_p50_us", c.rtt_p50_us},
+          {"step_rtt_p99_us", c.rtt_p99_us},
+          {"step_rtt_max_us", c.rtt_max_us},
+          {"samples_written", c.written}};
+}
+
+}  // namespace
+
+int NodeMain(int argc, char** argv, Role role) {
+  const char* what = role == Role::kSimulator ? "the simulator server"
+                     : role == Role::kRobot   ? "one robot agent"
+                                              : "the coordinator";
+  CLI::App app{std::string("dcada: ") + what +
+               " of a distributed run over Cyclone DDS (normally started by deploy/dcada-launch)"};
+  std::string config_path;
+  NodeOptions options;
+  std::string run_dir;
+  std::string log_level = "info";
+  app.add_option("--config", config_path, "the run's resolved experiment (RUN/experiment.pbtxt)")
+      ->required();
+  app.add_option("--domain", options.domain, "DDS domain id of the run")
+      ->required()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--run-dir", run_dir, "run directory (results, proc/<name>.json)")->required();
+  if (role == Role::kRobot) {
+    app.add_option("--robot", options.robot, "robot index")->required()->check(CLI::Range(0, 3));
+  }
+  app.add_option("--log-level", log_level, "stderr log level")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stderr_color_mt("dcada");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%l] %v");
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  // a terminal's Ctrl-C reaches the whole process group; the launcher stops the run
+  std::signal(SIGPIPE, SIG_IGN);
+
+  options.run_dir = run_dir;
+  options.command_line = core::JoinCommandLine(argc, argv);
+  const std::string name = FileName(role, options.robot);
+  nlohmann::ordered_json proc = {{"name", name},
+                                 {"role", internal::NodeName(role, options.robot)},
+                                 {"pid", getpid()},
+                                 {"domain", options.domain}};
+  int status = 0;
+  try {
+    options.experiment = config::LoadExperiment(config_path);
+    NodeCounters counters;
+    switch (role) {
+      case Role::kSimulator:
+        counters = RunSimNode(options);
+        break;
+      case Role::kRobot:
+        counters = RunRobotNode(options);
+        break;
+      case Role::kCoordinator:
+        counters = RunCoordinatorNode(options);
+        break;
+    }
+    proc["status"] = "ok";
+    proc["counters"] = CountersJson(counters);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("error: {}", e.what());
+    proc["status"] = "failed";
+    proc["error"] = e.what();
+    status = 2;
+  } catch (const std::exception& e) {
+    spdlog::error("error: {}", e.what());
+    proc["status"] = "failed";
+    proc["error"] = e.what();
+    status = 1;
+  }
+  try {
+    std::filesystem::create_directories(options.run_dir / "proc");
+    core::WriteFileAtomic(options.run_dir / "proc" / (name + ".json"), proc.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::error("error: writing proc/{}.json: {}", name, e.what());
+    if (status == 0) status = 1;
+  }
+  return status;
+}
+
+}  // namespace dcada::dds

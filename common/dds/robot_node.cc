@@ -1,0 +1,160 @@
+// a robot agent's DDS edge: its own Observation topic and the four team topics in, Action out.
+// It has no reader on any other robot's observation topic, so those samples never reach it.
+#include <spdlog/spdlog.h>
+
+#include "common/cli/policy_source.h"
+#include "common/dds/node_base.h"
+#include "common/dds/wire.h"
+#include "robot_agent/robot_agent.h"
+
+namespace dcada::dds {
+namespace {
+
+std::unique_ptr<nn::Policy> LoadPolicy(const config::Experiment& exp, int robot) {
+  cli::PolicySource source = cli::ResolvePolicy(exp, cli::PolicyChoice::kCheckpoint, false);
+  spdlog::info("robot {}: policy {}", robot, source.description);
+  return std::move(source.policy);
+}
+
+robot::RobotConfig RobotConfigOf(const NodeOptions& options) {
+  robot::RobotConfig rc;
+  rc.robot = options.robot;
+  rc.run_seed = options.experiment.seed;
+  rc.method = options.experiment.method;
+  return rc;
+}
+
+class RobotNode : internal::NodeBase {
+ public:
+  explicit RobotNode(const NodeOptions& options)
+      : NodeBase(options, Role::kRobot),
+        policy_(LoadPolicy(options.experiment, options.robot)),
+        agent_(RobotConfigOf(options), *policy_) {
+    const dds_entity_t p = participant_.get();
+    action_writer_ = std::make_unique<Writer>(p, MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
+                                              world_qos_.get());
+    ListenForControl();
+    obs_reader_ =
+        MakeReader(MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(options.robot)),
+                   world_qos_.get(), [this](const void* s) { OnObservation(s); });
+    team_readers_[0] = TeamReader<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>(
+        &dcada_dds_RolloutAnnounce_desc, kAnnounceTopic);
+    team_readers_[1] = TeamReader<dcada_dds_RolloutReturn, protocol::RolloutReturn>(
+        &dcada_dds_RolloutReturn_desc, kReturnTopic);
+    team_readers_[2] = TeamReader<dcada_dds_DecisionResult, protocol::DecisionResult>(
+        &dcada_dds_DecisionResult_desc, kDecisionTopic);
+    team_readers_[3] = TeamReader<dcada_dds_TeamEvent, protocol::TeamEvent>(
+        &dcada_dds_TeamEvent_desc, kEventTopic);
+  }
+
+  NodeCounters Run() {
+    WaitForPeers(
+        [this] {
+          for (const auto& r : team_readers_) {
+            if (r->matched() < 1) return false;
+          }
+          return obs_reader_->matched() >= 1 && action_writer_->matched() >= 1 &&
+                 control_reader_->matched() >= 1 && status_writer_->matched() >= 1;
+        },
+        [this] {
+          return std::string("simulator: ") + (obs_reader_->matched() >= 1 ? "yes" : "no") +
+                 ", coordinator: " + (team_readers_[0]->matched() >= 1 ? "yes" : "no");
+        });
+    std::unique_lock<std::mutex> lock(mu_);
+    const auto idle = std::chrono::duration_cast<internal::Clock::duration>(
+        std::chrono::duration<double>(transport_.stall_timeout_s));
+    while (error_.empty() && !ended_) {
+      if (internal::Clock::now() - last_message_ > idle) {
+        FailLocked(name_ + ": no message for " +
+                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
+                   " s: are the simulator and the coordinator alive?");
+        break;
+      }
+      cv_.wait_for(lock, std::chrono::milliseconds(200));
+    }
+    UpdateCounters();
+    if (!error_.empty()) Abort();
+    lock.unlock();
+    Finish();
+    spdlog::info(
+        "{}: {} observations ({} of other robots), {} actions, {} accepted updates, {} "
+        "dropped",
+        name_, counters_.observations, counters_.foreign_observations, counters_.actions,
+        counters_.accepted_updates, counters_.dropped);
+    return counters_;
+  }
+
+ private:
+  template <class Wire, class Msg>
+  std::unique_ptr<Reader> TeamReader(const dds_topic_descriptor_t* desc, const char* name) {
+    const dds_entity_t p = participant_.get();
+    return MakeReader(MakeTopic(p, desc, name), team_qos_.get(), [this](const void* sample) {
+      Guard([&] {
+        ++counters_.received;
+        Msg m;
+        if (!FromWire(*static_cast<const Wire*>(sample), &m)) {
+          ++counters_.malformed;
+          return;
+        }
+        agent_.Handle(m, &out_);
+        Flush();
+      });
+    });
+  }
+
+  void OnObservation(const void* sample) {
+    Guard([&] {
+      ++counters_.received;
+      ++counters_.observations;
+      protocol::Observation m;
+      if (!FromWire(*static_cast<const dcada_dds_Observation*>(sample), &m)) {
+        ++counters_.malformed;
+        return;
+      }
+      if (m.robot != options_.robot) ++counters_.foreign_observations;
+      agent_.Handle(m, &out_);
+      Flush();
+    });
+  }
+
+  void Flush() {
+    for (const protocol::Message& msg : out_) {
+      if (const auto* a = std::get_if<protocol::Action>(&msg)) {
+        dcada_dds_Action w{};
+        ToWire(*a, &w);
+        action_writer_->Write(&w);
+      }
+    }
+    out_.clear();
+  }
+
+  void UpdateCounters() {
+    const robot::RobotStats& st = agent_.stats();
+    counters_.actions = st.actions_sent;
+    counters_.dropped = st.dropped();
+    counters_.gradient_updates = st.gradient_updates;
+    counters_.accepted_updates = st.accepted_updates;
+    counters_.perturbations = st.perturbations;
+    counters_.written = action_writer_->written();
+  }
+
+  std::unique_ptr<nn::Policy> policy_;
+  robot::RobotAgent agent_;
+  std::unique_ptr<Writer> action_writer_;
+  std::unique_ptr<Reader> obs_reader_;
+  std::array<std::unique_ptr<Reader>, 4> team_readers_;
+  protocol::Outbox out_;
+};
+
+}  // namespace
+
+NodeCounters RunRobotNode(const NodeOptions& options) {
+  if (options.robot < 0 || options.robot >= protocol::kNumRobots) {
+    throw std::invalid_argument("--robot: " + std::to_string(options.robot) +
+                                " is out of range; allowed 0..3");
+  }
+  RobotNode node(options);
+  return node.Run();
+}
+
+}  // namespace dcada::dds

@@ -1,0 +1,226 @@
+// the simulator server's DDS edge: RolloutStart and Action in, one Observation topic per robot
+// and RolloutReport out; the action timeout, its fallback and the step round-trip times
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include "common/dds/node_base.h"
+#include "common/dds/wire.h"
+#include "sim_server/sim_server.h"
+
+namespace dcada::dds {
+namespace {
+
+using internal::Clock;
+
+double Quantile(std::vector<float> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+class SimNode : internal::NodeBase {
+ public:
+  explicit SimNode(const NodeOptions& options)
+      : NodeBase(options, Role::kSimulator),
+        sim_(options.experiment.env, options.experiment.sensors, options.experiment.stress) {
+    const dds_entity_t p = participant_.get();
+    for (int i = 0; i < protocol::kNumRobots; ++i) {
+      const dds_entity_t topic = MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(i));
+      obs_writers_[static_cast<std::size_t>(i)] =
+          std::make_unique<Writer>(p, topic, world_qos_.get());
+    }
+    report_writer_ = std::make_unique<Writer>(
+        p, MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic), logger_qos_.get());
+    ListenForControl();
+    start_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic),
+                               world_qos_.get(), [this](const void* s) { OnStart(s); });
+    action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
+                                world_qos_.get(), [this](const void* s) { OnAction(s); });
+    rtt_us_.reserve(1 << 16);
+  }
+
+  NodeCounters Run() {
+    WaitForPeers(
+        [this] {
+          for (const auto& w : obs_writers_) {
+            if (w->matched() < 1) return false;
+          }
+          return report_writer_->matched() >= 1 && status_writer_->matched() >= 1 &&
+                 start_reader_->matched() >= 1 &&
+                 action_reader_->matched() >= protocol::kNumRobots &&
+                 control_reader_->matched() >= 1;
+        },
+        [this] {
+          std::string d;
+          for (int r = 0; r < protocol::kNumRobots; ++r) {
+            if (obs_writers_[static_cast<std::size_t>(r)]->matched() >= 1) continue;
+            d.append(d.empty() ? "robot " : ", robot ").append(std::to_string(r));
+          }
+          d.append(d.empty() ? "every robot's observation reader matched"
+                             : " not seen (no observation reader matched)");
+          d.append("; action writers matched: ")
+              .append(std::to_string(action_reader_->matched()))
+              .append(" of 4; coordinator: ")
+              .append(start_reader_->matched() >= 1 ? "yes" : "no");
+          return d;
+        });
+    std::unique_lock<std::mutex> lock(mu_);
+    while (error_.empty() && !ended_) {
+      const Clock::time_point now = Clock::now();
+      Clock::time_point wake = now + std::chrono::milliseconds(200);
+      if (sim_.active()) {
+        const auto robot_deadline = step_sent_ + Seconds(transport_.robot_timeout_s);
+        if (now >= robot_deadline) {
+          FailLocked(MissingRobots() + " sent no action for " +
+                     std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (rollout " +
+                     std::to_string(current_rollout_) + ", step " + std::to_string(sim_.step()) +
+                     ")");
+          break;
+        }
+        wake = std::min(wake, robot_deadline);
+        if (transport_.action_timeout_ms > 0.0) {
+          const auto action_deadline = step_sent_ + Seconds(transport_.action_timeout_ms / 1000.0);
+          if (now >= action_deadline) {
+            Guarded([this] {
+              sim_.StepWithFallback(transport_.fallback == config::Fallback::kHold, &out_);
+              Flush();
+            });
+            continue;
+          }
+          wake = std::min(wake, action_deadline);
+        }
+      } else if (now - last_message_ > Seconds(transport_.stall_timeout_s)) {
+        FailLocked("no rollout started for " +
+                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
+                   " s: is the coordinator alive?");
+        break;
+      }
+      cv_.wait_until(lock, wake);
+    }
+    UpdateCounters();
+    if (!error_.empty()) Abort();
+    lock.unlock();
+    Finish();
+    spdlog::info(
+        "simulator: {} rollouts, {} steps, step round trip p50 {:.0f} us, p99 {:.0f} us, "
+        "{} fallback actions, {} dropped",
+        sim_.stats().rollouts_reported, sim_.stats().steps, counters_.rtt_p50_us,
+        counters_.rtt_p99_us, counters_.fallback_actions, counters_.dropped);
+    return counters_;
+  }
+
+ private:
+  static Clock::duration Seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  }
+
+  // the lock is held
+  void Guarded(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      FailLocked(e.what());
+    }
+  }
+
+  void OnStart(const void* sample) {
+    Guard([&] {
+      ++counters_.received;
+      protocol::RolloutStart m;
+      if (!FromWire(*static_cast<const dcada_dds_RolloutStart*>(sample), &m)) {
+        ++counters_.malformed;
+        return;
+      }
+      sim_.Handle(m, &out_);
+      Flush();
+    });
+  }
+
+  void OnAction(const void* sample) {
+    Guard([&] {
+      ++counters_.received;
+      protocol::Action m;
+      if (!FromWire(*static_cast<const dcada_dds_Action*>(sample), &m)) {
+        ++counters_.malformed;
+        return;
+      }
+      ++counters_.actions;
+      sim_.Handle(m, &out_);
+      Flush();
+    });
+  }
+
+  // writes what the machine sent; a new step's observations start its clock
+  void Flush() {
+    bool stepped = false;
+    for (const protocol::Message& msg : out_) {
+      if (const auto* obs = std::get_if<protocol::Observation>(&msg)) {
+        if (!stepped) {
+          const Clock::time_point now = Clock::now();
+          if (obs->step > 0 && obs->rollout_id == current_rollout_) {
+            rtt_us_.push_back(static_cast<float>(
+                std::chrono::duration<double, std::micro>(now - step_sent_).count()));
+          }
+          step_sent_ = now;
+          current_rollout_ = obs->rollout_id;
+          stepped = true;
+        }
+        dcada_dds_Observation w{};
+        ToWire(*obs, &w);
+        obs_writers_[static_cast<std::size_t>(obs->robot)]->Write(&w);
+      } else if (const auto* rep = std::get_if<protocol::RolloutReport>(&msg)) {
+        rtt_us_.push_back(static_cast<float>(
+            std::chrono::duration<double, std::micro>(Clock::now() - step_sent_).count()));
+        dcada_dds_RolloutReport w{};
+        ToWire(*rep, &w);
+        report_writer_->Write(&w);
+      }
+    }
+    out_.clear();
+    cv_.notify_all();
+  }
+
+  std::string MissingRobots() const {
+    std::string s;
+    for (int r = 0; r < protocol::kNumRobots; ++r) {
+      if (sim_.has_action(r)) continue;
+      s.append(s.empty() ? "robot " : ", robot ").append(std::to_string(r));
+    }
+    return s.empty() ? std::string("a robot") : s;
+  }
+
+  void UpdateCounters() {
+    const simserver::SimServerStats& st = sim_.stats();
+    counters_.steps = st.steps;
+    counters_.dropped = st.dropped();
+    counters_.fallback_actions = st.fallback_actions;
+    counters_.late_actions = st.dropped_step_mismatch + st.dropped_wrong_rollout;
+    counters_.rtt_p50_us = Quantile(rtt_us_, 0.5);
+    counters_.rtt_p99_us = Quantile(rtt_us_, 0.99);
+    counters_.rtt_max_us = Quantile(rtt_us_, 1.0);
+    counters_.written = report_writer_->written();
+    for (const auto& w : obs_writers_) counters_.written += w->written();
+  }
+
+  simserver::SimServer sim_;
+  std::array<std::unique_ptr<Writer>, protocol::kNumRobots> obs_writers_;
+  std::unique_ptr<Writer> report_writer_;
+  std::unique_ptr<Reader> start_reader_, action_reader_;
+  protocol::Outbox out_;
+  Clock::time_point step_sent_ = Clock::now();
+  std::uint32_t current_rollout_ = 0;
+  std::vector<float> rtt_us_;
+};
+
+}  // namespace
+
+NodeCounters RunSimNode(const NodeOptions& options) {
+  SimNode node(options);
+  return node.Run();
+}
+
+}  // namespace dcada::dds

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+namespace dcada::launch {
+
+/// The largest DDS domain id whose RTPS ports fit below 65536 (7400 + 250 x 232 + 249).
+inline constexpr int kMaxDomainId = 232;
+
+/// RTPS unicast ports of participant `index` in `domain` (DDSI defaults: PB 7400, DG 250,
+/// PG 2, d1 10 for discovery, d3 11 for user traffic).
+int DiscoveryUnicastPort(int domain, int index);
+int UserUnicastPort(int domain, int index);
+
+/// True when none of the discovery and user unicast ports of participant indices
+/// 0..participants-1 of `domain` is bound on 127.0.0.1 or the wildcard address (tried by
+/// binding a UDP socket to each and closing it again).
+bool DomainPortsFree(int domain, int participants);
+
+/// An exclusive advisory lock (flock) on a file named after a domain id in a directory shared
+/// by all dcada launchers of this machine; held until destruction. Closes the gap between
+/// choosing an id and the processes binding its ports, when two launchers start together.
+class DomainLock {
+ public:
+  DomainLock() = default;
+  ~DomainLock();
+  DomainLock(DomainLock&& other) noexcept;
+  DomainLock& operator=(DomainLock&& other) noexcept;
+  DomainLock(const DomainLock&) = delete;
+  DomainLock& operator=(const DomainLock&) = delete;
+
+  /// The lock on `domain`, or nullopt when another process holds it. When the directory
+  /// cannot be used at all the returned lock holds nothing (held() is false).
+  static std::optional<DomainLock> TryAcquire(const std::filesystem::path& dir, int domain);
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  explicit DomainLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
+/// Where the domain locks live by default: <temp dir>/dcada-domains.
+std::filesystem::path DefaultLockDir();
+
+struct DomainChoiceOptions {
+  int first = -1;  ///< the first id tried; -1: derived from the process id
+  int low = 100;   ///< ids tried: low..high, wrapping around from `first`
+  int high = 230;
+  int participants = 6;  ///< participant indices whose ports must be free
+  std::filesystem::path lock_dir = DefaultLockDir();
+};
+
+struct DomainChoice {
+  int domain = -1;
+  DomainLock lock;
+  int skipped = 0;  ///< ids passed over (ports in use or locked)
+};
+
+/// The first id from `first` (wrapping within [low, high]) whose ports are free and whose lock
+/// this process gets. Throws std::runtime_error when every id is taken.
+DomainChoice ChooseDomain(const DomainChoiceOptions& options = {});
+
+}  // namespace dcada::launch

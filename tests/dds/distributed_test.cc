@@ -1,0 +1,287 @@
+// The distributed runtime with real processes: dcada launch starts the simulator, four robot
+// agents and the coordinator, each a Cyclone DDS participant on loopback in the run's own domain.
+#include <dds/dds.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/config/transport.h"
+#include "common/dds/dds_support.h"
+#include "common/dds/node.h"
+#include "common/launch/supervisor.h"
+
+namespace dcada::dds {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Json = nlohmann::json;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "dcada-dds-XXXXXX").string();
+    path_ = mkdtemp(tmpl.data());
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// the processes whose command line mentions `needle` (the run directory)
+std::vector<pid_t> ProcessesMentioning(const std::string& needle) {
+  std::vector<pid_t> pids;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = ReadFile(entry.path() / "cmdline");
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find(needle) == std::string::npos) continue;
+    // a zombie has been stopped already
+    const std::string stat = ReadFile(entry.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z') continue;
+    pids.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return pids;
+}
+
+std::vector<std::string> Dcada(std::vector<std::string> args) {
+  args.insert(args.begin(), std::string(DCADA_BINARY_DIR) + "/dcada");
+  return args;
+}
+
+// a child process of the test (the launcher, or dcada run), reaped by the test
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& log) : log_(log) {
+    index_ = sup_.Start({"child", argv, log});
+  }
+  bool running() {
+    sup_.Poll();
+    return sup_.result(index_).running();
+  }
+  // the exit code, or -1 when it had to be stopped
+  int Wait(std::chrono::seconds limit = 240s) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    sup_.StopAll(3000ms, 20ms);
+    const launch::ChildResult& r = sup_.result(index_);
+    return r.state == launch::ChildState::kExited ? r.exit_code : -1;
+  }
+  std::string log() const { return ReadFile(log_); }
+
+ private:
+  launch::Supervisor sup_;
+  std::size_t index_ = 0;
+  fs::path log_;
+};
+
+// summary.json without the fields that measure time (and the command-dependent policy path)
+Json Comparable(const fs::path& summary) {
+  Json j = Json::parse(ReadFile(summary));
+  j.erase("wall_seconds");
+  j.erase("steps_per_second");
+  return j;
+}
+
+std::vector<std::string> RunFlags(const std::string& method, const std::string& budget) {
+  return {"--env", "mapping", "--level", "H3",       "--method",
+          method,  "--seed",  "3",       "--budget", budget};
+}
+
+// one unused domain id per test process, away from the launcher's choices
+std::uint32_t TestDomain(int offset) {
+  return 20 + static_cast<std::uint32_t>((getpid() * 7 + offset) % 70);
+}
+
+TEST(Distributed, EveryMethodGivesTheInProcessResultsBitForBit) {
+  TempDir tmp;
+  for (const std::string method : {"dcada", "shared", "obs_norm", "random_perturb", "local_ft"}) {
+    SCOPED_TRACE(method);
+    const fs::path dist = tmp.path() / ("dist-" + method);
+    const fs::path local = tmp.path() / ("local-" + method);
+    std::vector<std::string> launch_args = RunFlags(method, "4000");
+    launch_args.insert(launch_args.begin(), {"launch", "--out", dist.string()});
+    Child launcher(Dcada(launch_args), tmp.path() / ("launch-" + method + ".log"));
+    ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
+    std::vector<std::string> run_args = RunFlags(method, "4000");
+    run_args.insert(run_args.begin(), {"run", "--out", local.string()});
+    Child run(Dcada(run_args), tmp.path() / ("run-" + method + ".log"));
+    ASSERT_EQ(run.Wait(), 0) << run.log();
+
+    const std::string episodes = ReadFile(local / "episodes.jsonl");
+    ASSERT_FALSE(episodes.empty());
+    EXPECT_EQ(ReadFile(dist / "episodes.jsonl"), episodes);  // every rollout, decision, index
+    EXPECT_EQ(Comparable(dist / "summary.json"), Comparable(local / "summary.json"));
+    const Json processes = Json::parse(ReadFile(dist / "processes.json"));
+    EXPECT_EQ(processes["processes"].size(), 6U) << processes.dump();
+  }
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+}
+
+// the topics of the readers of each participant in the domain, from the built-in
+// DCPSSubscription topic, seen by an observer participant of the test's own
+std::map<std::string, std::set<std::string>> ReaderTopicsByParticipant(std::uint32_t domain,
+                                                                       Child* launcher) {
+  Participant observer(domain, config::TransportProfileXml("loopback"));
+  const dds_entity_t reader =
+      Check(dds_create_reader(observer.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+            "creating the DCPSSubscription reader");
+  std::map<std::string, std::set<std::string>> topics;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  std::size_t dcada_readers = 0;
+  // 6 processes: simulator 3, each robot 6, coordinator 2 readers
+  while (dcada_readers < 3 + 4 * 6 + 2 && std::chrono::steady_clock::now() < deadline &&
+         launcher->running()) {
+    void* samples[32] = {};
+    dds_sample_info_t infos[32];
+    const dds_return_t n = dds_read(reader, samples, infos, 32, 32);
+    dcada_readers = 0;
+    topics.clear();
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      const std::string topic = ep->topic_name;
+      if (topic.rfind("dcada_", 0) != 0) continue;
+      std::string key(reinterpret_cast<const char*>(ep->participant_key.v), 16);
+      topics[key].insert(topic);
+      ++dcada_readers;
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    std::this_thread::sleep_for(50ms);
+  }
+  return topics;
+}
+
+TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
+  TempDir tmp;
+  const fs::path dist = tmp.path() / "run";
+  const std::uint32_t domain = TestDomain(1);
+  std::vector<std::string> args = RunFlags("dcada", "20000");
+  args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain)});
+  Child launcher(Dcada(args), tmp.path() / "launch.log");
+  const auto by_participant = ReaderTopicsByParticipant(domain, &launcher);
+
+  // who is who: a robot has a reader on its own observation topic; the coordinator on reports
+  std::map<int, std::set<std::string>> robots;
+  std::set<std::string> coordinator;
+  int coordinators = 0;
+  for (const auto& [key, readers] : by_participant) {
+    for (int r = 0; r < 4; ++r) {
+      if (readers.count(ObservationTopic(r)) != 0) robots[r] = readers;
+    }
+    if (readers.count(kReportTopic) != 0) {
+      coordinator = readers;
+      ++coordinators;
+    }
+  }
+  ASSERT_EQ(robots.size(), 4U) << launcher.log();
+  ASSERT_EQ(coordinators, 1);
+  for (const auto& [r, readers] : robots) {
+    SCOPED_TRACE("robot " + std::to_string(r));
+    for (int other = 0; other < 4; ++other) {
+      // not even a reader on another robot's topic: those samples are never sent to it
+      EXPECT_EQ(readers.count(ObservationTopic(other)), other == r ? 1U : 0U);
+    }
+    EXPECT_EQ(readers.count(kActionTopic), 0U);
+    const std::set<std::string> expected{ObservationTopic(r), kAnnounceTopic, kReturnTopic,
+                                         kDecisionTopic,      kEventTopic,    kControlTopic};
+    EXPECT_EQ(readers, expected);
+  }
+  // the coordinator reads reports and process statuses: no world-channel topic at all
+  EXPECT_EQ(coordinator, (std::set<std::string>{kReportTopic, kStatusTopic}));
+
+  ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
+  // and what each process counted: one observation per joint step, all of them its own
+  const auto steps =
+      Json::parse(ReadFile(dist / "summary.json"))["steps_used"].get<std::uint64_t>();
+  EXPECT_EQ(steps, 20000U);
+  for (int r = 0; r < 4; ++r) {
+    const Json proc =
+        Json::parse(ReadFile(dist / "proc" / ("robot" + std::to_string(r) + ".json")));
+    EXPECT_EQ(proc["status"], "ok");
+    EXPECT_EQ(proc["counters"]["observations"].get<std::uint64_t>(), steps);
+    EXPECT_EQ(proc["counters"]["foreign_observations"].get<std::uint64_t>(), 0U);
+  }
+  const Json coord = Json::parse(ReadFile(dist / "proc" / "coordinator.json"));
+  EXPECT_EQ(coord["counters"]["observations"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(coord["counters"]["actions"].get<std::uint64_t>(), 0U);
+  EXPECT_GT(coord["counters"]["received"].get<std::uint64_t>(), 0U);  // its reports
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+}
+
+fs::path WriteConfig(const fs::path& dir, const std::string& text) {
+  const fs::path file = dir / "experiment.pbtxt";
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(Distributed, ARobotThatNeverAppearsFailsTheRunWithinTheTimeout) {
+  TempDir tmp;
+  const fs::path config = WriteConfig(tmp.path(), "transport { discovery_timeout_s: 3 }\n");
+  std::vector<std::string> args = RunFlags("dcada", "4000");
+  args.insert(args.begin(), {"launch", "--out", (tmp.path() / "run").string(), "--config",
+                             config.string(), "--omit-robot", "3"});
+  Child launcher(Dcada(args), tmp.path() / "launch.log");
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(launcher.Wait(60s), 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 30s);
+  const std::string log = launcher.log();
+  EXPECT_NE(log.find("robot 3"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(tmp.path() / "run" / "summary.json"));
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+}
+
+TEST(Distributed, ARobotThatDiesFailsTheRunAndNothingIsLeft) {
+  TempDir tmp;
+  const fs::path run = tmp.path() / "run";
+  const fs::path config = WriteConfig(tmp.path(), "transport { robot_timeout_s: 2 }\n");
+  std::vector<std::string> args = RunFlags("dcada", "10000000");
+  args.insert(args.begin(), {"launch", "--out", run.string(), "--config", config.string()});
+  Child launcher(Dcada(args), tmp.path() / "launch.log");
+  // wait until the run is under way, then kill robot 1 the hard way
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (ReadFile(run / "logs" / "coordinator.log").find("starting the run") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline && launcher.running()) {
+    std::this_thread::sleep_for(20ms);
+  }
+  std::vector<pid_t> victims = ProcessesMentioning("--robot 1");
+  pid_t victim = -1;
+  for (pid_t p : victims) {
+    if (ReadFile("/proc/" + std::to_string(p) + "/cmdline").find(run.string()) != std::string::npos)
+      victim = p;
+  }
+  ASSERT_GT(victim, 0) << launcher.log();
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  const auto killed_at = std::chrono::steady_clock::now();
+  EXPECT_EQ(launcher.Wait(60s), 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - killed_at, 20s);
+  const std::string log = launcher.log();
+  EXPECT_NE(log.find("robot1"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(run / "summary.json"));
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+}
+
+}  // namespace
+}  // namespace dcada::dds

@@ -1,0 +1,138 @@
+// the wire conversion: every protocol message survives ToWire/FromWire exactly, and malformed
+// samples are refused (the caller counts and drops them)
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "common/dds/wire.h"
+
+namespace dcada::dds {
+namespace {
+
+TEST(Wire, ObservationRoundTripsAndBorrowsItsValues) {
+  protocol::Observation obs;
+  obs.rollout_id = 7;
+  obs.step = 42;
+  obs.robot = 3;
+  obs.dim = 70;
+  for (int i = 0; i < obs.dim; ++i) {
+    obs.values[static_cast<std::size_t>(i)] = 0.5F * static_cast<float>(i) - 3.0F;
+  }
+  dcada_dds_Observation w{};
+  ToWire(obs, &w);
+  EXPECT_EQ(w.values._length, 70U);
+  EXPECT_EQ(w.values._buffer, obs.values.data());
+  protocol::Observation back;
+  ASSERT_TRUE(FromWire(w, &back));
+  EXPECT_EQ(back.rollout_id, 7U);
+  EXPECT_EQ(back.step, 42);
+  EXPECT_EQ(back.robot, 3);
+  EXPECT_EQ(back.dim, 70);
+  EXPECT_EQ(std::memcmp(back.values.data(), obs.values.data(), sizeof(obs.values)), 0);
+}
+
+TEST(Wire, TooLongObservationIsMalformed) {
+  float values[protocol::kMaxObsDim + 1] = {};
+  dcada_dds_Observation w{};
+  w.values._length = protocol::kMaxObsDim + 1;
+  w.values._maximum = w.values._length;
+  w.values._buffer = values;
+  protocol::Observation back;
+  EXPECT_FALSE(FromWire(w, &back));
+}
+
+TEST(Wire, TeamMessagesRoundTripAndCheckTheirEnumerations) {
+  protocol::RolloutReturn ret;
+  ret.seq = 11;
+  ret.rollout_id = 5;
+  ret.purpose = protocol::Purpose::kCandidate;
+  ret.kind = protocol::ReturnKind::kDiscountedPrefix;
+  ret.value = -123.456789012345;
+  dcada_dds_RolloutReturn w{};
+  ToWire(ret, &w);
+  protocol::RolloutReturn back;
+  ASSERT_TRUE(FromWire(w, &back));
+  EXPECT_EQ(back.seq, 11U);
+  EXPECT_EQ(back.purpose, protocol::Purpose::kCandidate);
+  EXPECT_EQ(back.kind, protocol::ReturnKind::kDiscountedPrefix);
+  EXPECT_EQ(back.value, ret.value);  // a 64-bit float, bit for bit
+  w.kind = 9;
+  EXPECT_FALSE(FromWire(w, &back));
+  w.kind = 0;
+  w.purpose = 4;
+  EXPECT_FALSE(FromWire(w, &back));
+
+  protocol::RolloutAnnounce ann;
+  ann.seq = 3;
+  ann.rollout_id = 8;
+  ann.purpose = protocol::Purpose::kBaseline;
+  ann.robot = 2;
+  ann.candidate = protocol::kNone;
+  ann.round = 4;
+  ann.repeat = 1;
+  dcada_dds_RolloutAnnounce wa{};
+  ToWire(ann, &wa);
+  protocol::RolloutAnnounce ann_back;
+  ASSERT_TRUE(FromWire(wa, &ann_back));
+  EXPECT_EQ(ann_back.robot, 2);
+  EXPECT_EQ(ann_back.candidate, protocol::kNone);
+  EXPECT_EQ(ann_back.round, 4U);
+  EXPECT_EQ(ann_back.repeat, 1U);
+
+  protocol::TeamEvent ev;
+  ev.seq = 1;
+  ev.kind = protocol::EventKind::kDecisionStart;
+  ev.robot = 1;
+  ev.count = 8;
+  dcada_dds_TeamEvent we{};
+  ToWire(ev, &we);
+  protocol::TeamEvent ev_back;
+  ASSERT_TRUE(FromWire(we, &ev_back));
+  EXPECT_EQ(ev_back.kind, protocol::EventKind::kDecisionStart);
+  EXPECT_EQ(ev_back.count, 8);
+  we.kind = 4;
+  EXPECT_FALSE(FromWire(we, &ev_back));
+}
+
+TEST(Wire, ReportAndActionRoundTrip) {
+  protocol::RolloutReport rep;
+  rep.rollout_id = 9;
+  rep.episode_seed = 0xFEDCBA9876543210ULL;
+  rep.steps = 125;
+  rep.max_steps = 125;
+  rep.done = false;
+  rep.success = true;
+  rep.ret = 1.0 / 3.0;
+  rep.discounted_ret = 2.0 / 7.0;
+  rep.prefix_discounted_ret = 5.5;
+  rep.progress = 0.25;
+  rep.rescued = 2;
+  rep.coverage = 0.8125;
+  rep.dropped_messages = 4;
+  dcada_dds_RolloutReport w{};
+  ToWire(rep, &w);
+  protocol::RolloutReport back;
+  ASSERT_TRUE(FromWire(w, &back));
+  EXPECT_EQ(back.episode_seed, rep.episode_seed);
+  EXPECT_EQ(back.ret, rep.ret);
+  EXPECT_EQ(back.discounted_ret, rep.discounted_ret);
+  EXPECT_TRUE(back.success);
+  EXPECT_EQ(back.rescued, 2);
+  EXPECT_EQ(back.coverage, 0.8125);
+  EXPECT_EQ(back.dropped_messages, 4U);
+
+  protocol::Action a;
+  a.rollout_id = 2;
+  a.step = 17;
+  a.robot = 1;
+  a.a = {0.25F, -1.0F};
+  dcada_dds_Action wa{};
+  ToWire(a, &wa);
+  protocol::Action a_back;
+  ASSERT_TRUE(FromWire(wa, &a_back));
+  EXPECT_EQ(a_back.a, a.a);
+  EXPECT_EQ(a_back.step, 17);
+}
+
+}  // namespace
+}  // namespace dcada::dds
