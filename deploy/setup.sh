@@ -25,6 +25,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  libpcap-dev
   python3 python3-matplotlib
 )
 

@@ -94,6 +94,7 @@ struct LaunchOptions {
   std::string bin_dir;            ///< the DDS executables; default: this executable's directory
   std::optional<int> omit_robot;  ///< test hook: robot I is not started
   double timeout_s = 0;           ///< the whole run; 0: none
+  bool capture = false;  ///< record the domain's traffic on lo: DIR/capture.pcap, then `wire`
 };
 /// `dcada launch`: the distributed run of one experiment: writes DIR/experiment.pbtxt, starts
 /// dcada_sim_server, four dcada_robot_agent and dcada_coordinator (logs in DIR/logs/), and
@@ -131,5 +132,14 @@ struct ReportOptions {
 /// `dcada report`: report.md and one CSV per table from every summary.json under the
 /// directories; PNG figures when python3 with matplotlib is available (a warning otherwise).
 int RunReport(const ReportOptions& opts, std::ostream& out);
+
+struct WireOptions {
+  std::string run_dir;  ///< the run directory (results and capture)
+  std::string pcap;     ///< default: RUN_DIR/capture.pcap
+};
+/// `dcada wire`: attributes the RTPS traffic of a capture to channels and kinds and writes
+/// RUN_DIR/wire.json and RUN_DIR/wire.md beside the run's own counts (docs/WIRE.md); prints the
+/// team channel's line as JSON.
+int RunWire(const WireOptions& opts, std::ostream& out);
 
 }  // namespace dcada::cli

@@ -163,6 +163,14 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--python", report.python,
                          "python3 with matplotlib for the figures (default: /usr/bin/python3)");
 
+  WireOptions wire_opts;
+  auto* wire_cmd = app.add_subcommand(
+      "wire", "attribute a run's captured RTPS traffic to channels and kinds: wire.json, wire.md");
+  wire_cmd->add_option("run_dir", wire_opts.run_dir, "run directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  wire_cmd->add_option("--pcap", wire_opts.pcap, "capture file (default: RUN_DIR/capture.pcap)");
+
   CLI11_PARSE(app, argc, argv);
   pretrain.command_line = dcada::core::JoinCommandLine(argc, argv);
   run.command_line = pretrain.command_line;
@@ -181,6 +189,7 @@ int main(int argc, char** argv) {
     if (launch_cmd->parsed()) return RunLaunch(launch_opts, std::cout);
     if (sweep_cmd->parsed()) return RunSweep(sweep, std::cout);
     if (report_cmd->parsed()) return RunReport(report, std::cout);
+    if (wire_cmd->parsed()) return RunWire(wire_opts, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "dcada: error: " << e.what() << "\n";
     return 2;

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
@@ -19,6 +21,7 @@
 #include "common/launch/supervise.h"
 #include "common/launch/supervisor.h"
 #include "common/sim/params.h"
+#include "common/wire/live_capture.h"
 
 namespace dcada::cli {
 namespace {
@@ -210,6 +213,9 @@ void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--timeout", opts->timeout_s, "stop the run after this many seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--capture", opts->capture,
+                "record the run's DDS traffic on lo into DIR/capture.pcap (needs root or "
+                "CAP_NET_RAW) and write DIR/wire.json and DIR/wire.md at the end (dcada wire)");
   cmd->add_option("--omit-robot", opts->omit_robot,
                   "test hook: do not start robot I (a robot that never appears)")
       ->check(CLI::Range(0, kRobots - 1));
@@ -245,6 +251,17 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   if (opts.omit_robot) {
     spdlog::info("launch: robot{} is not started (--omit-robot)", *opts.omit_robot);
   }
+  // the capture starts before anything else: a missing permission fails here, clearly
+  std::unique_ptr<wire::LiveCapture> capture;
+  if (opts.capture) {
+    fs::create_directories(run);
+    capture =
+        std::make_unique<wire::LiveCapture>("lo", wire::DomainFilter(domain), run / "capture.pcap");
+    fs::remove(run / "wire.json");
+    fs::remove(run / "wire.md");
+    spdlog::info("launch: capturing '{}' on lo into {}", wire::DomainFilter(domain),
+                 (run / "capture.pcap").string());
+  }
   RemoveStaleResults(run);
   core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
   spdlog::info(
@@ -271,6 +288,10 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   }
   policy.stop_requested = [] { return launch::StopSignals::Received(); };
   const launch::Outcome outcome = launch::Supervise(&sup, policy);
+  if (capture) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last packets
+    spdlog::info("launch: captured {} frames", capture->Stop());
+  }
 
   // a run is finished only with summary.json from the coordinator
   std::string message = launch::Explain(outcome, sup, policy);
@@ -287,6 +308,20 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     spdlog::error("launch: failed: {}", message);
     spdlog::error("launch: logs in {}", (run / "logs").string());
     return outcome.kind == launch::Outcome::Kind::kInterrupted ? 128 + outcome.signal : 1;
+  }
+  if (capture) {
+    WireOptions wire_opts;
+    wire_opts.run_dir = run.string();
+    std::ostringstream team;
+    try {
+      RunWire(wire_opts, team);
+    } catch (const std::exception& e) {
+      spdlog::error("launch: the run finished but the wire analysis failed: {}", e.what());
+      return 1;
+    }
+    std::string line = team.str();
+    if (!line.empty() && line.back() == '\n') line.pop_back();
+    spdlog::info("launch: team channel on the wire: {}", line);
   }
   std::ifstream summary(summary_file);
   out << Json::parse(summary).dump() << "\n";

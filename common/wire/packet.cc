@@ -1,0 +1,74 @@
+#include "common/wire/packet.h"
+
+namespace dcada::wire {
+namespace {
+
+constexpr std::uint16_t kEtherIpv4 = 0x0800;
+constexpr std::uint8_t kIpProtoUdp = 17;
+
+std::uint16_t Be16(Bytes b, std::size_t offset) {
+  return static_cast<std::uint16_t>((b[offset] << 8) | b[offset + 1]);
+}
+
+// the offset of the IPv4 header in the frame, nullopt when the frame is not IPv4
+std::optional<std::size_t> Ipv4Offset(int link_type, Bytes frame) {
+  auto need = [&](std::size_t n) {
+    if (frame.size() < n) throw WireError("truncated link-layer header");
+  };
+  switch (link_type) {
+    case kLinkEthernet:
+      need(14);
+      if (Be16(frame, 12) != kEtherIpv4) return std::nullopt;
+      return 14;
+    case kLinkLinuxSll:
+      need(16);
+      if (Be16(frame, 14) != kEtherIpv4) return std::nullopt;
+      return 16;
+    case kLinkLinuxSll2:
+      need(20);
+      if (Be16(frame, 0) != kEtherIpv4) return std::nullopt;
+      return 20;
+    case kLinkNull:
+    case kLinkLoop: {
+      need(4);
+      // AF_INET is 2 on every system; accept either byte order
+      const bool inet = (frame[0] == 2 && frame[1] == 0 && frame[2] == 0 && frame[3] == 0) ||
+                        (frame[0] == 0 && frame[1] == 0 && frame[2] == 0 && frame[3] == 2);
+      if (!inet) return std::nullopt;
+      return 4;
+    }
+    case kLinkRaw:
+      return 0;
+    default:
+      throw WireError("unsupported link type " + std::to_string(link_type));
+  }
+}
+
+}  // namespace
+
+bool SupportedLinkType(int link_type) {
+  return link_type == kLinkNull || link_type == kLinkEthernet || link_type == kLinkRaw ||
+         link_type == kLinkLoop || link_type == kLinkLinuxSll || link_type == kLinkLinuxSll2;
+}
+
+std::optional<UdpView> DecodeUdp(int link_type, Bytes frame) {
+  const auto ip = Ipv4Offset(link_type, frame);
+  if (!ip) return std::nullopt;
+  if (frame.size() < *ip + 20) throw WireError("truncated IPv4 header");
+  const Bytes p = frame.subspan(*ip);
+  if ((p[0] >> 4) != 4) return std::nullopt;
+  const std::size_t ihl = std::size_t{p[0] & 0x0fU} * 4;
+  const std::size_t total = Be16(p, 2);
+  if (ihl < 20 || total < ihl) throw WireError("malformed IPv4 header");
+  if (p[9] != kIpProtoUdp) return std::nullopt;
+  const bool fragment = (Be16(p, 6) & 0x3fffU) != 0;  // more fragments or an offset
+  if (fragment) return std::nullopt;
+  if (p.size() < total) throw WireError("truncated IPv4 packet (snap length?)");
+  if (total < ihl + 8) throw WireError("truncated UDP header");
+  const Bytes udp = p.subspan(ihl, total - ihl);
+  const std::size_t length = Be16(udp, 4);
+  if (length < 8 || length > udp.size()) throw WireError("malformed UDP length");
+  return UdpView{Be16(udp, 0), Be16(udp, 2), udp.subspan(8, length - 8)};
+}
+
+}  // namespace dcada::wire

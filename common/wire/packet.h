@@ -1,0 +1,33 @@
+#pragma once
+// Link-layer, IPv4 and UDP decoding of captured frames (pure, byte spans in).
+
+#include <cstdint>
+#include <optional>
+
+#include "common/wire/rtps.h"
+
+namespace dcada::wire {
+
+/// libpcap link types understood here (values of DLT_* / LINKTYPE_*).
+inline constexpr int kLinkNull = 0;         ///< DLT_NULL: 4-byte address family, host order
+inline constexpr int kLinkEthernet = 1;     ///< DLT_EN10MB (loopback: a fake 14-byte header)
+inline constexpr int kLinkRaw = 101;        ///< LINKTYPE_RAW: IPv4 directly
+inline constexpr int kLinkLoop = 108;       ///< DLT_LOOP: 4-byte address family, network order
+inline constexpr int kLinkLinuxSll = 113;   ///< DLT_LINUX_SLL: 16-byte cooked header
+inline constexpr int kLinkLinuxSll2 = 276;  ///< DLT_LINUX_SLL2: 20-byte cooked header
+
+/// One UDP datagram of a frame; `payload` points into the frame.
+struct UdpView {
+  std::uint16_t src_port = 0;
+  std::uint16_t dst_port = 0;
+  Bytes payload;
+};
+
+/// True when `link_type` is one DecodeUdp understands.
+bool SupportedLinkType(int link_type);
+
+/// The UDP datagram in an IPv4 frame; nullopt for anything else (other protocols, IPv6, IP
+/// fragments). Throws WireError when the frame is truncated (e.g. by a short snap length).
+std::optional<UdpView> DecodeUdp(int link_type, Bytes frame);
+
+}  // namespace dcada::wire

@@ -1,0 +1,195 @@
+#include "common/wire/report.h"
+
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace dcada::wire {
+namespace {
+
+using nlohmann::ordered_json;
+
+std::optional<nlohmann::json> ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string().append(": ").append(e.what()));
+  }
+}
+
+std::optional<std::uint64_t> GetU64(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number_unsigned()) return std::nullopt;
+  return j[key].get<std::uint64_t>();
+}
+
+ordered_json CellJson(const Cell& c) {
+  return {{"packets", c.packets},
+          {"udp_bytes", c.udp_bytes},
+          {"rtps_bytes", c.rtps_bytes},
+          {"submessages", c.submessages},
+          {"data", c.data}};
+}
+
+std::optional<double> Ratio(std::uint64_t a, std::optional<std::uint64_t> b) {
+  if (!b || *b == 0) return std::nullopt;
+  return static_cast<double>(a) / static_cast<double>(*b);
+}
+
+ordered_json OrNull(std::optional<double> v) { return v ? ordered_json(*v) : ordered_json(); }
+ordered_json OrNull(std::optional<std::uint64_t> v) {
+  return v ? ordered_json(*v) : ordered_json();
+}
+
+std::string Fixed(std::optional<double> v, int digits) {
+  if (!v) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << *v;
+  return s.str();
+}
+
+std::string Or(std::optional<std::uint64_t> v) { return v ? std::to_string(*v) : "-"; }
+
+}  // namespace
+
+RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
+  RunCounts c;
+  if (const auto s = ReadJson(run_dir / "summary.json")) {
+    c.scalar_feedback_bytes = GetU64(*s, "scalar_feedback_bytes");
+    c.team_messages = GetU64(*s, "team_messages");
+    c.rollouts = GetU64(*s, "rollouts");
+    c.steps = GetU64(*s, "steps_used");
+  }
+  const auto proc = run_dir / "proc";
+  std::error_code ec;
+  if (std::filesystem::is_directory(proc, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(proc)) {
+      if (entry.path().extension() != ".json") continue;
+      const auto j = ReadJson(entry.path());
+      if (!j || !j->contains("counters")) continue;
+      if (const auto n = GetU64((*j)["counters"], "samples_written")) {
+        c.samples_written[entry.path().stem().string()] = *n;
+      }
+    }
+  }
+  return c;
+}
+
+ordered_json WireJson(const WireResult& r, const RunCounts& counts) {
+  ordered_json j;
+  j["schema"] = "dcada.wire.v1";
+  j["capture"] = {{"frames", r.frames},
+                  {"skipped_frames", r.skipped_frames},
+                  {"datagrams", r.datagrams},
+                  {"udp_bytes", r.udp_bytes},
+                  {"rtps_datagrams", r.rtps_datagrams},
+                  {"malformed_datagrams", r.malformed_datagrams},
+                  {"endpoints_mapped", r.endpoints_mapped},
+                  {"sedp_fragmented", r.sedp_fragmented},
+                  {"duration_s", r.last_time_s - r.first_time_s}};
+  ordered_json channels = ordered_json::object();
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const auto ch = static_cast<Channel>(c);
+    ordered_json kinds = ordered_json::object();
+    for (std::size_t k = 0; k < kKindCount; ++k) {
+      const Cell& cell = r.cells[c][k];
+      if (cell.packets == 0 && cell.rtps_bytes == 0 && cell.udp_bytes == 0) continue;
+      kinds[std::string(KindName(static_cast<Kind>(k)))] = CellJson(cell);
+    }
+    ordered_json entry = {{"total", CellJson(r.ChannelTotal(ch))}, {"kinds", kinds}};
+    if (counts.rollouts && *counts.rollouts > 0) {
+      entry["rtps_bytes_per_rollout"] = *Ratio(r.ChannelTotal(ch).rtps_bytes, counts.rollouts);
+    }
+    channels[std::string(ChannelName(ch))] = entry;
+  }
+  j["channels"] = channels;
+  ordered_json topics = ordered_json::object();
+  for (const auto& [name, t] : r.topics) {
+    topics[name] = {{"channel", std::string(ChannelName(t.channel))},
+                    {"writers", t.writers},
+                    {"readers", t.readers},
+                    {"data_submessages", t.data_submessages},
+                    {"samples", t.samples},
+                    {"payload_bytes", t.payload_bytes},
+                    {"rtps_bytes", t.rtps_bytes}};
+  }
+  j["topics"] = topics;
+  const Cell team = r.ChannelTotal(Channel::kTeam);
+  std::uint64_t team_samples = 0;
+  for (const auto& [name, t] : r.topics) {
+    if (t.channel == Channel::kTeam) team_samples += t.samples;
+  }
+  j["team"] = {{"rtps_bytes", team.rtps_bytes},
+               {"udp_bytes", team.udp_bytes},
+               {"scalar_feedback_bytes", OrNull(counts.scalar_feedback_bytes)},
+               {"ratio", OrNull(Ratio(team.rtps_bytes, counts.scalar_feedback_bytes))},
+               {"samples_on_wire", team_samples},
+               {"team_messages", OrNull(counts.team_messages)}};
+  ordered_json written = ordered_json::object();
+  std::uint64_t total_written = 0;
+  for (const auto& [name, n] : counts.samples_written) {
+    written[name] = n;
+    total_written += n;
+  }
+  std::uint64_t total_samples = 0;
+  for (const auto& [name, t] : r.topics) total_samples += t.samples;
+  j["application"] = {{"samples_written", written},
+                      {"samples_written_total", total_written},
+                      {"samples_on_wire_total", total_samples},
+                      {"steps", OrNull(counts.steps)},
+                      {"rollouts", OrNull(counts.rollouts)}};
+  return j;
+}
+
+std::string WireMarkdown(const WireResult& r, const RunCounts& counts) {
+  std::ostringstream md;
+  md << "# Wire traffic\n\n"
+     << r.datagrams << " UDP datagrams, " << r.udp_bytes << " UDP payload bytes ("
+     << r.rtps_datagrams << " RTPS, " << r.malformed_datagrams << " malformed), "
+     << r.endpoints_mapped << " user endpoints mapped from SEDP, "
+     << Fixed(r.last_time_s - r.first_time_s, 2) << " s.\n\n";
+  md << "## Per channel\n\n| channel | packets | UDP bytes | RTPS bytes | DATA |";
+  for (std::size_t k = 0; k < kKindCount; ++k) md << ' ' << KindName(static_cast<Kind>(k)) << " |";
+  md << "\n| --- | ---: | ---: | ---: | ---: |";
+  for (std::size_t k = 0; k < kKindCount; ++k) md << " ---: |";
+  md << '\n';
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const Cell t = r.ChannelTotal(static_cast<Channel>(c));
+    if (t.packets == 0 && t.rtps_bytes == 0) continue;
+    md << "| " << ChannelName(static_cast<Channel>(c)) << " | " << t.packets << " | " << t.udp_bytes
+       << " | " << t.rtps_bytes << " | " << t.data << " |";
+    for (std::size_t k = 0; k < kKindCount; ++k) md << ' ' << r.cells[c][k].rtps_bytes << " |";
+    md << '\n';
+  }
+  md << "\nKind columns: RTPS bytes of that kind.\n\n## Per topic\n\n"
+     << "| topic | channel | writers | readers | DATA | samples | payload bytes | RTPS bytes |\n"
+     << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const auto& [name, t] : r.topics) {
+    md << "| " << name << " | " << ChannelName(t.channel) << " | " << t.writers << " | "
+       << t.readers << " | " << t.data_submessages << " | " << t.samples << " | " << t.payload_bytes
+       << " | " << t.rtps_bytes << " |\n";
+  }
+  const auto j = WireJson(r, counts);
+  const auto& team = j["team"];
+  md << "\n## Team channel vs the scalar proxy\n\n"
+     << "| RTPS bytes | UDP bytes | scalar proxy bytes | ratio | samples on wire | team messages "
+        "|\n| ---: | ---: | ---: | ---: | ---: | ---: |\n"
+     << "| " << team["rtps_bytes"].get<std::uint64_t>() << " | "
+     << team["udp_bytes"].get<std::uint64_t>() << " | " << Or(counts.scalar_feedback_bytes) << " | "
+     << Fixed(Ratio(team["rtps_bytes"].get<std::uint64_t>(), counts.scalar_feedback_bytes), 1)
+     << " | " << team["samples_on_wire"].get<std::uint64_t>() << " | " << Or(counts.team_messages)
+     << " |\n";
+  if (!counts.samples_written.empty()) {
+    md << "\n## Samples written (application) vs on the wire\n\n| process | samples written |\n"
+       << "| --- | ---: |\n";
+    for (const auto& [name, n] : counts.samples_written) md << "| " << name << " | " << n << " |\n";
+    md << "| total | " << j["application"]["samples_written_total"].get<std::uint64_t>()
+       << " |\n\nDistinct samples on the wire: "
+       << j["application"]["samples_on_wire_total"].get<std::uint64_t>() << ".\n";
+  }
+  return md.str();
+}
+
+}  // namespace dcada::wire

@@ -1,0 +1,34 @@
+#pragma once
+// wire.json and wire.md of a run: the attribution of its capture beside the application's own
+// counts (summary.json, proc/*.json).
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "common/wire/analysis.h"
+
+namespace dcada::wire {
+
+/// What the run's result files say, where they are present.
+struct RunCounts {
+  std::optional<std::uint64_t> scalar_feedback_bytes;    ///< summary.json: 8 bytes per return
+  std::optional<std::uint64_t> team_messages;            ///< summary.json
+  std::optional<std::uint64_t> rollouts;                 ///< summary.json
+  std::optional<std::uint64_t> steps;                    ///< summary.json steps_used
+  std::map<std::string, std::uint64_t> samples_written;  ///< proc/<name>.json, per process
+};
+
+/// Reads RUN_DIR/summary.json and RUN_DIR/proc/*.json; missing files leave fields empty.
+/// Throws std::runtime_error naming the file when one is present but not valid JSON.
+RunCounts ReadRunCounts(const std::filesystem::path& run_dir);
+
+/// The whole report as JSON (schema dcada.wire.v1; docs/WIRE.md).
+nlohmann::ordered_json WireJson(const WireResult& result, const RunCounts& counts);
+/// The same as Markdown tables.
+std::string WireMarkdown(const WireResult& result, const RunCounts& counts);
+
+}  // namespace dcada::wire

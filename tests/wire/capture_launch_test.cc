@@ -1,0 +1,65 @@
+// `dcada launch --capture` of a short real run: the team channel on the wire is what the
+// coordinator wrote. Needs root or CAP_NET_RAW; without it the test says so and is skipped.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/wire/live_capture.h"
+
+namespace dcada::wire {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  return nlohmann::json::parse(in);
+}
+
+TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "dcada_capture_launch_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  try {
+    LiveCapture probe("lo", DomainFilter(0), dir / "probe.pcap");
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no live capture here (needs root or CAP_NET_RAW): " << e.what();
+  }
+  const fs::path source(DCADA_SOURCE_DIR);
+  const std::string command =
+      std::string(DCADA_BINARY_DIR)
+          .append("/dcada launch --capture --timeout 90 --config ")
+          .append((source / "tests/wire/fixtures/small_run/experiment.pbtxt").string())
+          .append(" --out ")
+          .append(dir.string())
+          .append(" > ")
+          .append((dir / "launch.out").string())
+          .append(" 2> ")
+          .append((dir / "launch.err").string());
+  // the experiment names its checkpoint relative to the repository
+  const fs::path cwd = fs::current_path();
+  fs::current_path(source);
+  const int status = std::system(command.c_str());
+  fs::current_path(cwd);
+  ASSERT_EQ(status, 0) << "see " << (dir / "launch.err").string();
+  ASSERT_TRUE(fs::exists(dir / "capture.pcap"));
+  const auto wire = ReadJson(dir / "wire.json");
+  const auto summary = ReadJson(dir / "summary.json");
+  EXPECT_EQ(wire["team"]["samples_on_wire"], summary["team_messages"]);
+  EXPECT_GE(wire["channels"]["team"]["total"]["data"].get<std::uint64_t>(),
+            summary["team_messages"].get<std::uint64_t>());
+  for (int i = 0; i < 4; ++i) {
+    const std::string topic = "dcada_world_observation_r" + std::to_string(i);
+    EXPECT_EQ(wire["topics"][topic]["samples"], summary["steps_used"]) << topic;
+  }
+  EXPECT_GT(wire["channels"]["discovery"]["total"]["rtps_bytes"].get<std::uint64_t>(), 0U);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dcada::wire
