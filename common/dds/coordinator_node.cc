@@ -59,7 +59,7 @@ class CoordinatorNode : internal::NodeBase {
     std::unique_lock<std::mutex> lock(mu_);
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
-    Guarded([this] {
+    GuardLocked([this] {
       coordinator_.Start(&out_);
       Flush();
     });
@@ -123,14 +123,6 @@ class CoordinatorNode : internal::NodeBase {
   std::array<const Writer*, 4> TeamWriters() const {
     return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),
             event_writer_.get()};
-  }
-
-  void Guarded(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const std::exception& e) {
-      FailLocked(e.what());
-    }
   }
 
   void TellOthers(std::uint8_t kind) {

@@ -49,6 +49,10 @@ void NodeBase::Guard(const std::function<void()>& f) {
   std::lock_guard<std::mutex> lock(mu_);
   last_message_ = Clock::now();
   if (!error_.empty()) return;
+  GuardLocked(f);
+}
+
+void NodeBase::GuardLocked(const std::function<void()>& f) {
   try {
     f();
   } catch (const std::exception& e) {
@@ -140,12 +144,8 @@ void NodeBase::Finish() {
 }
 
 void NodeBase::Abort() {
-  std::string error;
-  {
-    // the lock may be held by the caller's scope in WaitForPeers: error_ is read unlocked
-    // there only after it was set
-    error = error_;
-  }
+  // callers hold the node's lock or have stopped the listeners' updates to error_
+  const std::string error = error_;
   try {
     PublishStatus(kStateFailed);
     status_writer_->WaitForAcks(std::chrono::milliseconds(500));

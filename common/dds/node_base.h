@@ -36,6 +36,8 @@ class NodeBase {
 
   /// Runs f under the node's lock (from a listener); an exception fails the node.
   void Guard(const std::function<void()>& f);
+  /// The same with the lock already held (the main loop).
+  void GuardLocked(const std::function<void()>& f);
   /// Records the first failure and wakes the main loop (lock held).
   void FailLocked(const std::string& message);
   /// Publishes this node's ProcessStatus with counters_ (lock held or not running listeners).

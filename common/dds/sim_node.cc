@@ -85,7 +85,7 @@ class SimNode : internal::NodeBase {
         if (transport_.action_timeout_ms > 0.0) {
           const auto action_deadline = step_sent_ + Seconds(transport_.action_timeout_ms / 1000.0);
           if (now >= action_deadline) {
-            Guarded([this] {
+            GuardLocked([this] {
               sim_.StepWithFallback(transport_.fallback == config::Fallback::kHold, &out_);
               Flush();
             });
@@ -116,15 +116,6 @@ class SimNode : internal::NodeBase {
  private:
   static Clock::duration Seconds(double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  }
-
-  // the lock is held
-  void Guarded(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const std::exception& e) {
-      FailLocked(e.what());
-    }
   }
 
   void OnStart(const void* sample) {
