@@ -85,7 +85,7 @@ void RobotAgent::Handle(const protocol::Observation& obs, protocol::Outbox* out)
     ++stats_.observations_deferred;
     return;
   }
-  if (obs.rollout_id < rollout_id_ || obs.step != next_step_) {
+  if (obs.rollout_id < rollout_id_ || obs.step < next_step_) {
     ++stats_.dropped_stale;
     return;
   }
@@ -121,7 +121,10 @@ void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
   } else {
     policy_.Act(x, action.a.data());
   }
-  ++next_step_;
+  // a later step than expected: the observations between were lost (a best-effort world
+  // channel); the simulator has applied its fallback for them
+  stats_.steps_skipped += static_cast<std::uint64_t>(obs.step - next_step_);
+  next_step_ = obs.step + 1;
   ++stats_.actions_sent;
 }
 
@@ -206,7 +209,7 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
   if (deferred_) {
     const protocol::Observation obs = *deferred_;
     deferred_.reset();
-    if (obs.rollout_id == rollout_id_ && obs.step == next_step_) {
+    if (obs.rollout_id == rollout_id_ && obs.step >= next_step_) {
       Act(obs, out);
     } else if (obs.rollout_id > rollout_id_) {
       deferred_ = obs;

@@ -30,6 +30,7 @@ struct RobotStats {
   std::uint64_t actions_sent = 0;
   std::uint64_t observations_deferred = 0;   ///< arrived before their rollout's announcement
   std::uint64_t team_reordered = 0;          ///< team messages held until their turn (seq)
+  std::uint64_t steps_skipped = 0;           ///< steps whose observation never came (lost)
   std::uint64_t dropped_wrong_robot = 0;     ///< an observation addressed to another robot
   std::uint64_t dropped_stale = 0;           ///< for an earlier rollout, or an earlier step
   std::uint64_t dropped_duplicate_team = 0;  ///< a team message whose seq was already applied

@@ -31,13 +31,15 @@ class CoordinatorNode : internal::NodeBase {
       : NodeBase(options, Role::kCoordinator),
         coordinator_(coord::CoordinatorConfig::From(options.experiment)) {
     const dds_entity_t p = participant_.get();
-    start_writer_ = std::make_unique<Writer>(
-        p, MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic), world_qos_.get());
+    // a rollout start is sent reliably whatever the world channel's QoS: one lost start would
+    // stall the run (it is one sample per rollout; the team QoS is reliable by validation)
+    start_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic),
+                               &dcada_dds_RolloutStart_desc, team_qos_.get());
     announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, kAnnounceTopic);
     return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, kReturnTopic);
     decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, kDecisionTopic);
     event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, kEventTopic);
-    control_writer_ = std::make_unique<Writer>(p, control_topic_, control_qos_.get());
+    control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get());
     report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic),
                                 logger_qos_.get(), [this](const void* s) { OnReport(s); });
     status_reader_ =
@@ -118,7 +120,7 @@ class CoordinatorNode : internal::NodeBase {
  private:
   std::unique_ptr<Writer> TeamWriter(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return std::make_unique<Writer>(p, MakeTopic(p, desc, name), team_qos_.get());
+    return MakeWriter(MakeTopic(p, desc, name), desc, team_qos_.get());
   }
   std::array<const Writer*, 4> TeamWriters() const {
     return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),

@@ -1,5 +1,7 @@
 #include "common/dds/dds_support.h"
 
+#include <dds/ddsi/ddsi_cdrstream.h>
+
 #include <stdexcept>
 #include <thread>
 
@@ -120,12 +122,55 @@ std::uint32_t Reader::matched() const {
   return st.current_count;
 }
 
-Writer::Writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos)
-    : writer_(Check(dds_create_writer(participant, topic, qos, nullptr), "creating a writer")) {}
+std::uint32_t SerializedPayloadSize(const dds_topic_descriptor_t* desc, const void* sample) {
+  dds_ostream_t os;
+  dds_ostream_init(&os, 0, dds_stream_minimum_xcdr_version(desc->m_ops));
+  dds_stream_write(&os, static_cast<const char*>(sample), desc->m_ops);
+  const std::uint32_t body = os.m_index;
+  dds_ostream_fini(&os);
+  constexpr std::uint32_t kEncapsulation = 4;
+  return kEncapsulation + ((body + 3U) & ~3U);
+}
+
+Writer::Writer(dds_entity_t participant, dds_entity_t topic, const dds_topic_descriptor_t* desc,
+               const dds_qos_t* qos)
+    : writer_(Check(dds_create_writer(participant, topic, qos, nullptr), "creating a writer")),
+      desc_(desc) {
+  char name[256] = {0};
+  if (dds_get_name(topic, name, sizeof name) >= 0) topic_ = name;
+  stats_ = dds_create_statistics(writer_.get());  // null where Cyclone has none: counted as 0
+}
+
+Writer::~Writer() {
+  if (stats_ != nullptr) dds_delete_statistics(stats_);
+}
 
 void Writer::Write(const void* sample) {
   Check(dds_write(writer_.get(), sample), "writing a sample");
   ++written_;
+  if (fixed_size_ != 0) {
+    serialized_bytes_ += fixed_size_;
+    return;
+  }
+  const std::uint32_t size = SerializedPayloadSize(desc_, sample);
+  serialized_bytes_ += size;
+  if ((desc_->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0) fixed_size_ = size;
+}
+
+WriterStats Writer::Stats() const {
+  WriterStats s;
+  s.topic = topic_;
+  s.samples = written_;
+  s.serialized_bytes = serialized_bytes_;
+  if (stats_ != nullptr && dds_refresh_statistics(stats_) == DDS_RETCODE_OK) {
+    if (const dds_stat_keyvalue* kv = dds_lookup_statistic(stats_, "rexmit_bytes")) {
+      s.rexmit_bytes = kv->kind == DDS_STAT_KIND_UINT32 ? kv->u.u32 : kv->u.u64;
+    }
+    if (const dds_stat_keyvalue* kv = dds_lookup_statistic(stats_, "throttle_count")) {
+      s.throttle_count = kv->kind == DDS_STAT_KIND_UINT32 ? kv->u.u32 : kv->u.u64;
+    }
+  }
+  return s;
 }
 
 std::uint32_t Writer::matched() const {

@@ -4,6 +4,7 @@
 // writers and match counting. No dcada protocol logic lives here.
 
 #include <dds/dds.h>
+#include <dds/ddsc/dds_statistics.h>
 
 #include <atomic>
 #include <chrono>
@@ -84,9 +85,26 @@ class Reader {
   Entity reader_;
 };
 
+/// What one writer sent, as the application and Cyclone count it.
+struct WriterStats {
+  std::string topic;
+  std::uint64_t samples = 0;           ///< samples written
+  std::uint64_t serialized_bytes = 0;  ///< their serialized payloads (encapsulation + CDR)
+  std::uint64_t rexmit_bytes = 0;      ///< Cyclone's writer statistic: bytes retransmitted
+  std::uint64_t throttle_count = 0;    ///< Cyclone's writer statistic: times the writer blocked
+};
+
+/// The serialized payload of a sample as it goes on the wire: the 4-byte encapsulation header
+/// and the XCDR body padded to a multiple of 4 (Cyclone's own serializer sizes the body).
+std::uint32_t SerializedPayloadSize(const dds_topic_descriptor_t* desc, const void* sample);
+
 class Writer {
  public:
-  Writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos);
+  Writer(dds_entity_t participant, dds_entity_t topic, const dds_topic_descriptor_t* desc,
+         const dds_qos_t* qos);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
   dds_entity_t get() const { return writer_.get(); }
   /// Throws on a transport error (a reliable writer blocked beyond max_blocking_ms included).
   void Write(const void* sample);
@@ -95,10 +113,17 @@ class Writer {
   /// Waits until every matched reader has acknowledged what was written.
   bool WaitForAcks(std::chrono::milliseconds timeout);
   std::uint64_t written() const { return written_; }
+  /// Samples and bytes written so far and Cyclone's retransmit statistics now.
+  WriterStats Stats() const;
 
  private:
   Entity writer_;
+  const dds_topic_descriptor_t* desc_;
+  std::string topic_;
   std::uint64_t written_ = 0;
+  std::uint64_t serialized_bytes_ = 0;
+  std::uint32_t fixed_size_ = 0;  ///< the payload size of a fixed-size type, once known
+  dds_statistics* stats_ = nullptr;
 };
 
 /// Polls ready() every few milliseconds until it is true (returns true) or timeout passes.

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "common/config/experiment.h"
@@ -22,6 +23,14 @@ struct NodeOptions {
   std::string command_line;
 };
 
+/// What a node's writers of one topic sent (docs/WIRE.md, "Application counts").
+struct TopicCounters {
+  std::uint64_t samples = 0;
+  std::uint64_t serialized_bytes = 0;  ///< serialized payloads, as they go into DATA submessages
+  std::uint64_t rexmit_bytes = 0;      ///< retransmitted (Cyclone's writer statistics)
+  std::uint64_t throttle_count = 0;    ///< times a writer blocked on a full history
+};
+
 /// What a node counted (the scalars of its final ProcessStatus).
 struct NodeCounters {
   std::uint64_t received = 0;
@@ -36,8 +45,10 @@ struct NodeCounters {
   std::uint64_t steps = 0;
   std::uint64_t fallback_actions = 0;
   std::uint64_t late_actions = 0;
+  std::uint64_t steps_skipped = 0;  ///< robots: steps whose observation never arrived
   double rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;
-  std::uint64_t written = 0;  ///< samples written, all topics
+  std::uint64_t written = 0;  ///< samples written, all topics but the process status
+  std::map<std::string, TopicCounters> topics;  ///< per topic written, the status included
 };
 
 /// Each runs its node until the run is over and returns its counters; throws

@@ -37,7 +37,26 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       control_qos_(ControlQos()) {
   status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc, kStatusTopic);
   control_topic_ = MakeTopic(participant_.get(), &dcada_dds_RunControl_desc, kControlTopic);
-  status_writer_ = std::make_unique<Writer>(participant_.get(), status_topic_, control_qos_.get());
+  status_writer_ = MakeWriter(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get());
+}
+
+std::unique_ptr<Writer> NodeBase::MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
+                                             const dds_qos_t* qos) {
+  auto w = std::make_unique<Writer>(participant_.get(), topic, desc, qos);
+  writers_.push_back(w.get());
+  return w;
+}
+
+void NodeBase::CollectWriterStats() {
+  counters_.topics.clear();
+  for (const Writer* w : writers_) {
+    const WriterStats s = w->Stats();
+    TopicCounters& t = counters_.topics[s.topic];
+    t.samples += s.samples;
+    t.serialized_bytes += s.serialized_bytes;
+    t.rexmit_bytes += s.rexmit_bytes;
+    t.throttle_count += s.throttle_count;
+  }
 }
 
 NodeBase::~NodeBase() {
@@ -141,6 +160,8 @@ void NodeBase::Finish() {
     PublishStatus(kStateFinal);
   }
   status_writer_->WaitForAcks(std::chrono::milliseconds(2000));
+  std::lock_guard<std::mutex> lock(mu_);
+  CollectWriterStats();
 }
 
 void NodeBase::Abort() {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "common/dds/dds_support.h"
 #include "common/dds/node.h"
@@ -53,6 +54,10 @@ class NodeBase {
   /// On a failure: tells the others (status "failed"), then throws the error.
   [[noreturn]] void Abort();
 
+  /// A writer whose samples, bytes and retransmits end up in counters_.topics.
+  std::unique_ptr<Writer> MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
+                                     const dds_qos_t* qos);
+
   std::unique_ptr<Reader> MakeReader(dds_entity_t topic, const dds_qos_t* qos,
                                      Reader::Callback cb) {
     return std::make_unique<Reader>(participant_.get(), topic, qos, std::move(cb));
@@ -75,6 +80,11 @@ class NodeBase {
   bool ended_ = false;
   Clock::time_point last_message_ = Clock::now();
   NodeCounters counters_;
+
+ private:
+  /// Fills counters_.topics from every writer made by MakeWriter.
+  void CollectWriterStats();
+  std::vector<const Writer*> writers_;
 };
 
 }  // namespace dcada::dds::internal

@@ -27,6 +27,18 @@ std::string FileName(Role role, int robot) {
   return "coordinator";
 }
 
+// per topic this process wrote: samples, serialized bytes, Cyclone's retransmit statistics
+nlohmann::ordered_json TopicsJson(const NodeCounters& c) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [name, t] : c.topics) {
+    j[name] = {{"samples", t.samples},
+               {"serialized_bytes", t.serialized_bytes},
+               {"rexmit_bytes", t.rexmit_bytes},
+               {"throttle_count", t.throttle_count}};
+  }
+  return j;
+}
+
 nlohmann::ordered_json CountersJson(const NodeCounters& c) {
   return {{"received", c.received},
           {"observations", c.observations},
@@ -40,10 +52,12 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"steps", c.steps},
           {"fallback_actions", c.fallback_actions},
           {"late_actions", c.late_actions},
+          {"steps_skipped", c.steps_skipped},
           {"step_rtt_p50_us", c.rtt_p50_us},
           {"step_rtt_p99_us", c.rtt_p99_us},
           {"step_rtt_max_us", c.rtt_max_us},
-          {"samples_written", c.written}};
+          {"samples_written", c.written},
+          {"topics", TopicsJson(c)}};
 }
 
 }  // namespace

@@ -31,8 +31,8 @@ class RobotNode : internal::NodeBase {
         policy_(LoadPolicy(options.experiment, options.robot)),
         agent_(RobotConfigOf(options), *policy_) {
     const dds_entity_t p = participant_.get();
-    action_writer_ = std::make_unique<Writer>(p, MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
-                                              world_qos_.get());
+    action_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
+                                &dcada_dds_Action_desc, world_qos_.get());
     ListenForControl();
     obs_reader_ =
         MakeReader(MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(options.robot)),
@@ -135,6 +135,7 @@ class RobotNode : internal::NodeBase {
     counters_.gradient_updates = st.gradient_updates;
     counters_.accepted_updates = st.accepted_updates;
     counters_.perturbations = st.perturbations;
+    counters_.steps_skipped = st.steps_skipped;
     counters_.written = action_writer_->written();
   }
 

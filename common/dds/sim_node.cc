@@ -31,13 +31,14 @@ class SimNode : internal::NodeBase {
     for (int i = 0; i < protocol::kNumRobots; ++i) {
       const dds_entity_t topic = MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(i));
       obs_writers_[static_cast<std::size_t>(i)] =
-          std::make_unique<Writer>(p, topic, world_qos_.get());
+          MakeWriter(topic, &dcada_dds_Observation_desc, world_qos_.get());
     }
-    report_writer_ = std::make_unique<Writer>(
-        p, MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic), logger_qos_.get());
+    report_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic),
+                                &dcada_dds_RolloutReport_desc, logger_qos_.get());
     ListenForControl();
+    // reliable whatever the world channel's QoS (coordinator_node.cc)
     start_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic),
-                               world_qos_.get(), [this](const void* s) { OnStart(s); });
+                               team_qos_.get(), [this](const void* s) { OnStart(s); });
     action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
                                 world_qos_.get(), [this](const void* s) { OnAction(s); });
     rtt_us_.reserve(1 << 16);

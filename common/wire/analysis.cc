@@ -150,7 +150,10 @@ class Attributor {
             ++t.data_submessages;
             t.payload_bytes += s.payload_size;
             t.rtps_bytes += s.size;
-            if (samples_.emplace(writer, s.sequence).second) ++t.samples;
+            if (samples_.emplace(writer, s.sequence).second) {
+              ++t.samples;
+              if (s.id == kData) t.sample_payload_bytes += s.payload_size;
+            }
           }
           continue;
         }

@@ -60,9 +60,10 @@ struct Cell {
 /// Per topic: what its user writers sent.
 struct TopicStats {
   Channel channel = Channel::kUnmapped;
-  std::uint64_t data_submessages = 0;  ///< DATA/DATA_FRAG, every copy (one per destination)
-  std::uint64_t samples = 0;           ///< distinct (writer GUID, sequence number)
-  std::uint64_t payload_bytes = 0;
+  std::uint64_t data_submessages = 0;      ///< DATA/DATA_FRAG, every copy (one per destination)
+  std::uint64_t samples = 0;               ///< distinct (writer GUID, sequence number)
+  std::uint64_t payload_bytes = 0;         ///< every copy
+  std::uint64_t sample_payload_bytes = 0;  ///< the first DATA of each distinct sample
   std::uint64_t rtps_bytes = 0;  ///< DATA, DATA_FRAG, HEARTBEAT, GAP and ACKNACK of the topic
   std::uint64_t writers = 0;
   std::uint64_t readers = 0;

@@ -52,6 +52,19 @@ std::string Fixed(std::optional<double> v, int digits) {
 
 std::string Or(std::optional<std::uint64_t> v) { return v ? std::to_string(*v) : "-"; }
 
+// the application's counts of every topic of one channel
+AppTopic ChannelApp(const RunCounts& counts, Channel ch) {
+  AppTopic sum;
+  for (const auto& [name, a] : counts.topics) {
+    if (ChannelOfTopic(name) != ch) continue;
+    sum.samples += a.samples;
+    sum.serialized_bytes += a.serialized_bytes;
+    sum.rexmit_bytes += a.rexmit_bytes;
+    sum.throttle_count += a.throttle_count;
+  }
+  return sum;
+}
+
 }  // namespace
 
 RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
@@ -69,8 +82,17 @@ RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
       if (entry.path().extension() != ".json") continue;
       const auto j = ReadJson(entry.path());
       if (!j || !j->contains("counters")) continue;
-      if (const auto n = GetU64((*j)["counters"], "samples_written")) {
+      const nlohmann::json& counters = (*j)["counters"];
+      if (const auto n = GetU64(counters, "samples_written")) {
         c.samples_written[entry.path().stem().string()] = *n;
+      }
+      if (!counters.contains("topics") || !counters["topics"].is_object()) continue;
+      for (const auto& [topic, t] : counters["topics"].items()) {
+        AppTopic& a = c.topics[topic];
+        a.samples += GetU64(t, "samples").value_or(0);
+        a.serialized_bytes += GetU64(t, "serialized_bytes").value_or(0);
+        a.rexmit_bytes += GetU64(t, "rexmit_bytes").value_or(0);
+        a.throttle_count += GetU64(t, "throttle_count").value_or(0);
       }
     }
   }
@@ -99,6 +121,13 @@ ordered_json WireJson(const WireResult& r, const RunCounts& counts) {
       kinds[std::string(KindName(static_cast<Kind>(k)))] = CellJson(cell);
     }
     ordered_json entry = {{"total", CellJson(r.ChannelTotal(ch))}, {"kinds", kinds}};
+    if (!counts.topics.empty() && ch != Channel::kDiscovery && ch != Channel::kNonRtps &&
+        ch != Channel::kUnmapped) {
+      const AppTopic a = ChannelApp(counts, ch);
+      entry["application"] = {{"samples_written", a.samples},
+                              {"serialized_bytes", a.serialized_bytes},
+                              {"rexmit_bytes", a.rexmit_bytes}};
+    }
     if (counts.rollouts && *counts.rollouts > 0) {
       entry["rtps_bytes_per_rollout"] = *Ratio(r.ChannelTotal(ch).rtps_bytes, counts.rollouts);
     }
@@ -113,7 +142,21 @@ ordered_json WireJson(const WireResult& r, const RunCounts& counts) {
                     {"data_submessages", t.data_submessages},
                     {"samples", t.samples},
                     {"payload_bytes", t.payload_bytes},
+                    {"sample_payload_bytes", t.sample_payload_bytes},
                     {"rtps_bytes", t.rtps_bytes}};
+    const auto app = counts.topics.find(name);
+    if (app != counts.topics.end()) {
+      const AppTopic& a = app->second;
+      topics[name]["application"] = {{"samples_written", a.samples},
+                                     {"serialized_bytes", a.serialized_bytes},
+                                     {"rexmit_bytes", a.rexmit_bytes},
+                                     {"throttle_count", a.throttle_count}};
+      // wire minus application: 0 when every sample went out once, as serialized
+      topics[name]["samples_missing_on_wire"] =
+          static_cast<std::int64_t>(a.samples) - static_cast<std::int64_t>(t.samples);
+      topics[name]["payload_bytes_difference"] = static_cast<std::int64_t>(t.sample_payload_bytes) -
+                                                 static_cast<std::int64_t>(a.serialized_bytes);
+    }
   }
   j["topics"] = topics;
   const Cell team = r.ChannelTotal(Channel::kTeam);
@@ -164,12 +207,20 @@ std::string WireMarkdown(const WireResult& r, const RunCounts& counts) {
     md << '\n';
   }
   md << "\nKind columns: RTPS bytes of that kind.\n\n## Per topic\n\n"
-     << "| topic | channel | writers | readers | DATA | samples | payload bytes | RTPS bytes |\n"
-     << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+     << "Wire: what the capture shows. Application: what the writing processes counted "
+        "(samples written, their serialized payloads, Cyclone's retransmitted bytes).\n\n"
+     << "| topic | channel | writers | readers | DATA | samples | payload bytes | sample payload "
+        "bytes | RTPS bytes | app samples | app serialized bytes | rexmit bytes |\n"
+     << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const auto& [name, t] : r.topics) {
+    const auto app = counts.topics.find(name);
+    const bool has_app = app != counts.topics.end();
     md << "| " << name << " | " << ChannelName(t.channel) << " | " << t.writers << " | "
        << t.readers << " | " << t.data_submessages << " | " << t.samples << " | " << t.payload_bytes
-       << " | " << t.rtps_bytes << " |\n";
+       << " | " << t.sample_payload_bytes << " | " << t.rtps_bytes << " | "
+       << (has_app ? std::to_string(app->second.samples) : "-") << " | "
+       << (has_app ? std::to_string(app->second.serialized_bytes) : "-") << " | "
+       << (has_app ? std::to_string(app->second.rexmit_bytes) : "-") << " |\n";
   }
   const auto j = WireJson(r, counts);
   const auto& team = j["team"];

@@ -13,6 +13,14 @@
 
 namespace dcada::wire {
 
+/// What the run's processes say they wrote to one topic (proc/<name>.json, summed).
+struct AppTopic {
+  std::uint64_t samples = 0;
+  std::uint64_t serialized_bytes = 0;
+  std::uint64_t rexmit_bytes = 0;  ///< Cyclone's writer statistics
+  std::uint64_t throttle_count = 0;
+};
+
 /// What the run's result files say, where they are present.
 struct RunCounts {
   std::optional<std::uint64_t> scalar_feedback_bytes;    ///< summary.json: 8 bytes per return
@@ -20,6 +28,7 @@ struct RunCounts {
   std::optional<std::uint64_t> rollouts;                 ///< summary.json
   std::optional<std::uint64_t> steps;                    ///< summary.json steps_used
   std::map<std::string, std::uint64_t> samples_written;  ///< proc/<name>.json, per process
+  std::map<std::string, AppTopic> topics;                ///< proc/<name>.json, per topic
 };
 
 /// Reads RUN_DIR/summary.json and RUN_DIR/proc/*.json; missing files leave fields empty.

@@ -266,16 +266,29 @@ TEST(RobotAgentTest, EarlyObservationWaitsForItsAnnouncement) {
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(std::get<protocol::Action>(out[0]).a, Expected(nullptr, Obs(0, 0, 0)));
 
-  // stale, out-of-step and wrong-sized observations are dropped
+  // stale and wrong-sized observations are dropped
   out.clear();
   agent.Handle(Obs(0, 0, 0), &out);
-  agent.Handle(Obs(0, 5, 0), &out);
   protocol::Observation bad = Obs(0, 1, 0);
   bad.dim = 12;
   agent.Handle(bad, &out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(agent.stats().dropped_stale, 2U);
+  EXPECT_EQ(agent.stats().dropped_stale, 1U);
   EXPECT_EQ(agent.stats().dropped_malformed, 1U);
+
+  // a later step (steps 1..4 lost on a best-effort channel) is acted on; then 1..5 are stale
+  agent.Handle(Obs(0, 5, 0), &out);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]).step, 5);
+  EXPECT_EQ(agent.stats().steps_skipped, 4U);
+  out.clear();
+  agent.Handle(Obs(0, 3, 0), &out);
+  agent.Handle(Obs(0, 5, 0), &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().dropped_stale, 3U);
+  agent.Handle(Obs(0, 6, 0), &out);
+  EXPECT_EQ(out.size(), 1U);
+  EXPECT_EQ(agent.stats().steps_skipped, 4U);
 }
 
 TEST(RobotAgentTest, RunStartResetsNormalisationAndEverythingElse) {

@@ -58,6 +58,20 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
     EXPECT_EQ(wire["topics"][topic]["samples"], summary["steps_used"]) << topic;
   }
   EXPECT_GT(wire["channels"]["discovery"]["total"]["rtps_bytes"].get<std::uint64_t>(), 0U);
+
+  // what the writers counted is what went on the wire: every sample of the world and team
+  // topics once, with the payload size the application computed (Cyclone's serializer)
+  int compared = 0;
+  for (const auto& [topic, t] : wire["topics"].items()) {
+    if (topic.rfind("dcada_world_", 0) != 0 && topic.rfind("dcada_team_", 0) != 0) continue;
+    ASSERT_TRUE(t.contains("application")) << topic;
+    EXPECT_EQ(t["samples_missing_on_wire"], 0) << topic;
+    EXPECT_EQ(t["payload_bytes_difference"], 0) << topic;
+    EXPECT_GT(t["application"]["serialized_bytes"].get<std::uint64_t>(), 0U) << topic;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4 + 1 + 1 + 4);  // observations x4, action, rollout start, team x4
+  EXPECT_EQ(wire["channels"]["team"]["application"]["samples_written"], summary["team_messages"]);
   fs::remove_all(dir);
 }
 
