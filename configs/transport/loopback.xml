@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- dcada transport profile 'loopback': loopback unicast only, no injected loss.
-     Each process creates its domain from this text with the run's domain id (docs/TRANSPORT.md). -->
+     Each process creates its domain from this text with the run's domain id (docs/DISTRIBUTED.md). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- dcada transport profile 'lossy_1': loopback unicast only, 1 per cent of outgoing packets dropped in every process.
-     Each process creates its domain from this text with the run's domain id (docs/TRANSPORT.md). -->
+     Each process creates its domain from this text with the run's domain id (docs/DISTRIBUTED.md). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
@@ -19,6 +19,11 @@
       <MaxAutoParticipantIndex>15</MaxAutoParticipantIndex>
     </Discovery>
     <Internal>
+      <!-- loss recovery in milliseconds, not Cyclone's default 100 ms: a reliable writer with
+           unacknowledged samples heartbeats every 10 ms and a reader asks for what it misses
+           at once (docs/WIRE.md, "Loss") -->
+      <HeartbeatInterval min="5ms" minsched="5ms">10ms</HeartbeatInterval>
+      <NackDelay>0ms</NackDelay>
       <Test>
         <!-- per mille of every outgoing packet of the process dropped before sendmsg -->
         <XmitLossiness>10</XmitLossiness>
