@@ -142,4 +142,22 @@ struct WireOptions {
 /// team channel's line as JSON.
 int RunWire(const WireOptions& opts, std::ostream& out);
 
+struct QosSweepOptions {
+  LaunchOptions launch;  ///< the base run: --base (its config), --method, --budget, --bin-dir
+  std::string profiles;  ///< "a,b,c": variants of the variants file; empty: all of them
+  std::string variants;  ///< default configs/transport/qos_sweep.pbtxt
+  std::string out;       ///< DIR/runs/<variant>/, DIR/qos_sweep.{csv,md,jsonl,json,png}
+  bool keep_pcap = false;
+  bool plots = true;
+  std::string python;
+  std::string command_line;
+};
+/// `dcada qos-sweep`: the same experiment launched once per transport variant (with a capture
+/// unless --no-capture), one row per variant in DIR/qos_sweep.csv / .md / .jsonl and a figure
+/// (docs/WIRE.md). A variant whose run directory already holds this experiment's results is
+/// not run again. Returns 0 when every variant finished, 1 when one failed (the others still
+/// run), 128 + the signal when interrupted.
+int RunQosSweep(const QosSweepOptions& opts, std::ostream& out);
+void AddQosSweepFlags(CLI::App* cmd, QosSweepOptions* opts);
+
 }  // namespace dcada::cli

@@ -171,10 +171,19 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   wire_cmd->add_option("--pcap", wire_opts.pcap, "capture file (default: RUN_DIR/capture.pcap)");
 
+  QosSweepOptions qos_sweep;
+  auto* qos_sweep_cmd = app.add_subcommand(
+      "qos-sweep",
+      "launch the same experiment under several transport variants (reliable vs best effort, "
+      "keep-last depth, packet loss) and tabulate steps/s, step RTT, wire bytes, retransmits, "
+      "fallbacks and the task metrics");
+  AddQosSweepFlags(qos_sweep_cmd, &qos_sweep);
+
   CLI11_PARSE(app, argc, argv);
   pretrain.command_line = dcada::core::JoinCommandLine(argc, argv);
   run.command_line = pretrain.command_line;
   sweep.command_line = pretrain.command_line;
+  qos_sweep.command_line = pretrain.command_line;
 
   auto logger = spdlog::stderr_color_mt("dcada");
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -190,6 +199,7 @@ int main(int argc, char** argv) {
     if (sweep_cmd->parsed()) return RunSweep(sweep, std::cout);
     if (report_cmd->parsed()) return RunReport(report, std::cout);
     if (wire_cmd->parsed()) return RunWire(wire_opts, std::cout);
+    if (qos_sweep_cmd->parsed()) return RunQosSweep(qos_sweep, std::cout);
   } catch (const std::exception& e) {
     std::cerr << "dcada: error: " << e.what() << "\n";
     return 2;

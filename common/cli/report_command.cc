@@ -1,8 +1,5 @@
-#include <spawn.h>
 #include <spdlog/spdlog.h>
-#include <sys/wait.h>
 
-#include <cerrno>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -11,21 +8,18 @@
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/plot_script.h"
 #include "common/cli/policy_source.h"
 #include "common/config/tables.h"
 #include "common/core/atomic_file.h"
 #include "common/sweep/report.h"
 #include "common/sweep/run_record.h"
 
-extern char** environ;
-
 namespace dcada::cli {
 namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-constexpr int kNoMatplotlib = 3;  // deploy/plots/report.py's exit status without matplotlib
 
 // the figures deploy/plots/report.py writes, in the order report.md shows them
 const std::vector<std::pair<std::string, std::string>>& Figures() {
@@ -37,45 +31,6 @@ const std::vector<std::pair<std::string, std::string>>& Figures() {
       {"h3_bars.png", "Reward per method at H3 (clean)"},
       {"threshold_curves.png", "H3 threshold sensitivity"}};
   return figures;
-}
-
-// runs argv[0] (looked up on PATH) and waits; its exit status, or 127 when it cannot start
-int Spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return 127;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 127;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-// the PNG figures from the CSV files; a warning (not an error) says why there are none
-void Plot(const ReportOptions& opts, const fs::path& dir) {
-  const auto script = FindCheckpoint("deploy/plots/report.py");
-  if (!script) {
-    spdlog::warn("report: deploy/plots/report.py not found (set DCADA_HOME); no figures");
-    return;
-  }
-  std::string python = opts.python;
-  if (python.empty()) python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const int rc =
-      Spawn({python, script->string(), "--csv-dir", dir.string(), "--out", dir.string()});
-  if (rc == 0) return;
-  if (rc == kNoMatplotlib) {
-    spdlog::warn(
-        "report: {} has no matplotlib (Debian: apt-get install python3-matplotlib); tables "
-        "written, no figures",
-        python);
-  } else if (rc == 127) {
-    spdlog::warn("report: cannot run {}; tables written, no figures", python);
-  } else {
-    spdlog::warn("report: {} {} exited with status {}; tables written, figures may be missing",
-                 python, script->string(), rc);
-  }
 }
 
 // "main (complete)" for each sweep.json at the top of the directories
@@ -149,7 +104,10 @@ int RunReport(const ReportOptions& opts, std::ostream& out) {
     core::WriteFileAtomic(dir / (t.name + ".csv"), sweep::RenderCsv(t));
     tables.push_back(t.name + ".csv");
   }
-  if (opts.plots) Plot(opts, dir);
+  if (opts.plots) {
+    RunPlotScript("report", "report.py", {"--csv-dir", dir.string(), "--out", dir.string()},
+                  opts.python);
+  }
   std::vector<std::pair<std::string, std::string>> figures;
   Json figure_names = Json::array();
   for (const auto& fig : Figures()) {

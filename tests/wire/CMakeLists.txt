@@ -10,3 +10,7 @@ dcada_add_test(wire_capture_launch_test LABEL integration TIMEOUT 180
                SOURCES capture_launch_test.cc LIBS dcada::wire nlohmann_json::nlohmann_json)
 add_dependencies(wire_capture_launch_test dcada dcada_sim_server dcada_robot_agent
                  dcada_coordinator)
+# `dcada qos-sweep` of three transport variants over real processes (capture when permitted)
+dcada_add_test(wire_qos_sweep_test LABEL integration TIMEOUT 300
+               SOURCES qos_sweep_test.cc LIBS dcada::wire nlohmann_json::nlohmann_json)
+add_dependencies(wire_qos_sweep_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
