@@ -43,10 +43,10 @@ std::string Num(double v, int decimals) { return Fixed(v, decimals); }
 std::string Num(std::optional<double> v, int decimals) { return v ? Fixed(*v, decimals) : ""; }
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
-}  // namespace
-
-QosRow ReadQosRow(const fs::path& run_dir) {
+// every field of ReadQosRow; *reading names the file being read, for errors
+QosRow ReadRow(const fs::path& run_dir, fs::path* reading) {
   QosRow row;
+  *reading = run_dir / "summary.json";
   if (const auto s = ReadJson(run_dir / "summary.json")) {
     row.ok = true;
     row.steps = Get<std::uint64_t>(*s, "steps_used", 0);
@@ -55,7 +55,7 @@ QosRow ReadQosRow(const fs::path& run_dir) {
     row.reward = Optional(*s, "mean_reward");
     row.success = Optional(*s, "success_rate");
     row.progress = Optional(*s, "mean_progress");
-  } else if (const auto p = ReadJson(run_dir / "processes.json")) {
+  } else if (const auto p = ReadJson(*reading = run_dir / "processes.json")) {
     row.error = Get<std::string>(*p, "message", "no summary.json");
   } else {
     row.error = "not run";
@@ -64,7 +64,7 @@ QosRow ReadQosRow(const fs::path& run_dir) {
   if (fs::is_directory(run_dir / "proc", ec)) {
     for (const auto& entry : fs::directory_iterator(run_dir / "proc")) {
       if (entry.path().extension() != ".json") continue;
-      const auto j = ReadJson(entry.path());
+      const auto j = ReadJson(*reading = entry.path());
       if (!j || !j->contains("counters")) continue;
       const Json& c = (*j)["counters"];
       if (entry.path().stem() == "sim_server") {
@@ -82,7 +82,7 @@ QosRow ReadQosRow(const fs::path& run_dir) {
       }
     }
   }
-  if (const auto w = ReadJson(run_dir / "wire.json")) {
+  if (const auto w = ReadJson(*reading = run_dir / "wire.json")) {
     ChannelBytes b;
     for (const auto& [name, ch] : (*w)["channels"].items()) {
       const auto bytes = ch["total"]["rtps_bytes"].get<std::uint64_t>();
@@ -101,6 +101,18 @@ QosRow ReadQosRow(const fs::path& run_dir) {
     row.wire = b;
   }
   return row;
+}
+
+}  // namespace
+
+QosRow ReadQosRow(const fs::path& run_dir) {
+  fs::path reading;
+  try {
+    return ReadRow(run_dir, &reading);
+  } catch (const Json::exception& e) {
+    // a field of the wrong type: name the file
+    throw std::runtime_error(reading.string() + ": " + e.what());
+  }
 }
 
 Table QosTable(const std::vector<QosRow>& rows) {

@@ -174,6 +174,15 @@ TEST(QosTableTest, AFailedRunSaysWhyAndHasNoWire) {
   ASSERT_EQ(md.rows.size(), 1U);
   EXPECT_NE(md.rows[0][1].find("failed: robot1"), std::string::npos);
   EXPECT_EQ(ReadQosRow(tmp.path() / "absent").error, "not run");
+
+  // a file with a field of the wrong type is an error that names the file
+  Write(run / "summary.json", R"({"steps_used": "many"})");
+  try {
+    ReadQosRow(run);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
