@@ -18,6 +18,12 @@ std::optional<std::filesystem::path> FindCheckpoint(const std::filesystem::path&
   return std::nullopt;
 }
 
+std::string DescribePolicy(const std::optional<std::filesystem::path>& checkpoint,
+                           std::uint64_t seed) {
+  if (checkpoint) return "checkpoint " + checkpoint->string();
+  return "random-init(seed=" + std::to_string(seed) + ")";
+}
+
 PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
                            bool checkpoint_named_by_user) {
   PolicySource src;
@@ -43,12 +49,12 @@ PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
     nn::PolicyArch arch;
     arch.obs_dim = sim::ObsLayout::For(env).dim();
     src.policy = std::make_unique<nn::Policy>(nn::Policy::Random(arch, exp.seed));
-    src.description = "random-init(seed=" + std::to_string(exp.seed) + ")";
+    src.description = DescribePolicy(std::nullopt, exp.seed);
     return src;
   }
   config::LoadedCheckpoint loaded = config::LoadCheckpoint(*path, env);
   src.policy = std::make_unique<nn::Policy>(std::move(loaded.policy));
-  src.description = "checkpoint " + path->string();
+  src.description = DescribePolicy(path, exp.seed);
   return src;
 }
 

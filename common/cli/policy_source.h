@@ -24,6 +24,11 @@ enum class PolicyChoice { kCheckpoint, kRandomInit, kZeroAction };
 /// (default: the source tree this binary was built from). Returns nullopt when neither exists.
 std::optional<std::filesystem::path> FindCheckpoint(const std::filesystem::path& path);
 
+/// "checkpoint <path>" for a checkpoint found, else "random-init(seed=<seed>)": the
+/// description ResolvePolicy gives, for processes that load the policy elsewhere.
+std::string DescribePolicy(const std::optional<std::filesystem::path>& checkpoint,
+                           std::uint64_t seed);
+
 /// Resolves the policy of an experiment. kCheckpoint loads exp.checkpoint; when that file does
 /// not exist and it is the default shipped path ("checkpoints/<env>.pb", not set by the user),
 /// the policy initialised from the run seed is used instead and said so in the log; a missing

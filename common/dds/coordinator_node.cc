@@ -21,8 +21,7 @@ using PeerKey = std::pair<int, int>;  // (role, robot)
 
 // what the policy source of summary.json says; the coordinator never loads the policy
 std::string PolicyDescription(const config::Experiment& exp) {
-  if (const auto path = cli::FindCheckpoint(exp.checkpoint)) return "checkpoint " + path->string();
-  return "random-init(seed=" + std::to_string(exp.seed) + ")";
+  return cli::DescribePolicy(cli::FindCheckpoint(exp.checkpoint), exp.seed);
 }
 
 class CoordinatorNode : internal::NodeBase {
