@@ -193,16 +193,18 @@ std::string WireMarkdown(const WireResult& r, const RunCounts& counts) {
      << r.rtps_datagrams << " RTPS, " << r.malformed_datagrams << " malformed), "
      << r.endpoints_mapped << " user endpoints mapped from SEDP, "
      << Fixed(r.last_time_s - r.first_time_s, 2) << " s.\n\n";
-  md << "## Per channel\n\n| channel | packets | UDP bytes | RTPS bytes | DATA |";
+  md << "## Per channel\n\n| channel | packets | UDP bytes | RTPS bytes | RTPS bytes/rollout | "
+        "DATA |";
   for (std::size_t k = 0; k < kKindCount; ++k) md << ' ' << KindName(static_cast<Kind>(k)) << " |";
-  md << "\n| --- | ---: | ---: | ---: | ---: |";
+  md << "\n| --- | ---: | ---: | ---: | ---: | ---: |";
   for (std::size_t k = 0; k < kKindCount; ++k) md << " ---: |";
   md << '\n';
   for (std::size_t c = 0; c < kChannelCount; ++c) {
     const Cell t = r.ChannelTotal(static_cast<Channel>(c));
     if (t.packets == 0 && t.rtps_bytes == 0) continue;
     md << "| " << ChannelName(static_cast<Channel>(c)) << " | " << t.packets << " | " << t.udp_bytes
-       << " | " << t.rtps_bytes << " | " << t.data << " |";
+       << " | " << t.rtps_bytes << " | " << Fixed(Ratio(t.rtps_bytes, counts.rollouts), 1) << " | "
+       << t.data << " |";
     for (std::size_t k = 0; k < kKindCount; ++k) md << ' ' << r.cells[c][k].rtps_bytes << " |";
     md << '\n';
   }
