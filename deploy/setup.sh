@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # Installs every Debian package dcada uses, then configures and builds into build/.
 # Usage: deploy/setup.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo] [--werror]
+# (without --werror, build/ keeps the -Werror setting it was configured with; a new one has none)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_type=Release
 do_build=1
-werror=OFF
+werror=
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
     --build-type) build_type=$2; shift ;;
     --werror) werror=ON ;;
-    -h|--help) sed -n '2,3p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,4p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -46,6 +47,10 @@ fi
 
 if [ "$do_build" = 1 ]; then
   jobs=$(nproc)
-  cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE="$build_type" -DDCADA_WERROR="$werror"
+  # -DDCADA_WERROR only when asked: switching it off again would rebuild every object of a tree
+  # that the test command (CI=true) configured with -Werror
+  werror_arg=()
+  [ -n "$werror" ] && werror_arg=(-DDCADA_WERROR="$werror")
+  cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE="$build_type" "${werror_arg[@]}"
   cmake --build "$here/build" -j "$jobs"
 fi
