@@ -234,6 +234,7 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
   }
   meta["status"] = interrupted ? "interrupted" : failed > 0 ? "failed" : "complete";
   WriteTables(dir, rows, meta);
+  fs::remove(dir / "qos_sweep.png");  // an earlier invocation's figure is not this table's
   if (opts.plots && !interrupted) {
     RunPlotScript(
         "qos-sweep", "qos_sweep.py",
