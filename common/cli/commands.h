@@ -103,6 +103,8 @@ struct LaunchOptions {
 /// and memory) in every case once started. Returns 0 on success, 1 when a process failed,
 /// 128 + the signal when interrupted (docs/DISTRIBUTED.md).
 int RunLaunch(const LaunchOptions& opts, std::ostream& out);
+/// The experiment overrides of the launch flags (those left empty keep the config's values).
+config::Overrides LaunchOverrides(const LaunchOptions& opts);
 /// Adds the flags of `dcada launch` (those of `dcada run` and the distributed ones).
 void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts);
 

@@ -31,20 +31,6 @@ using Json = nlohmann::ordered_json;
 
 constexpr int kRobots = 4;
 
-config::Overrides LaunchOverrides(const LaunchOptions& opts) {
-  config::Overrides o = opts.run.experiment.ToOverrides();
-  if (!opts.run.method.empty()) o.method = opts.run.method;
-  if (!opts.run.ablation.empty()) o.ablation = opts.run.ablation;
-  if (opts.run.budget) o.budget = *opts.run.budget;
-  if (!opts.run.checkpoint.empty()) o.checkpoint = opts.run.checkpoint;
-  if (!opts.transport.empty()) o.transport = opts.transport;
-  if (!opts.world_qos.empty()) o.world_qos = opts.world_qos;
-  if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
-  if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
-  o.action_timeout_ms = opts.action_timeout_ms;
-  return o;
-}
-
 fs::path BinDir(const LaunchOptions& opts) {
   if (!opts.bin_dir.empty()) return opts.bin_dir;
   return fs::read_symlink("/proc/self/exe").parent_path();
@@ -180,6 +166,20 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
 }
 
 }  // namespace
+
+config::Overrides LaunchOverrides(const LaunchOptions& opts) {
+  config::Overrides o = opts.run.experiment.ToOverrides();
+  if (!opts.run.method.empty()) o.method = opts.run.method;
+  if (!opts.run.ablation.empty()) o.ablation = opts.run.ablation;
+  if (opts.run.budget) o.budget = *opts.run.budget;
+  if (!opts.run.checkpoint.empty()) o.checkpoint = opts.run.checkpoint;
+  if (!opts.transport.empty()) o.transport = opts.transport;
+  if (!opts.world_qos.empty()) o.world_qos = opts.world_qos;
+  if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
+  if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
+  o.action_timeout_ms = opts.action_timeout_ms;
+  return o;
+}
 
 void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts) {
   AddExperimentFlags(cmd, &opts->run.experiment, /*with_seed=*/true);

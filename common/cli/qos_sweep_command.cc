@@ -34,14 +34,6 @@ fs::path VariantsFile(const QosSweepOptions& opts) {
                               " not found here (run from the repository or set DCADA_HOME)");
 }
 
-config::Overrides BaseOverrides(const LaunchOptions& l) {
-  config::Overrides o = l.run.experiment.ToOverrides();
-  if (!l.run.method.empty()) o.method = l.run.method;
-  if (!l.run.ablation.empty()) o.ablation = l.run.ablation;
-  if (!l.run.checkpoint.empty()) o.checkpoint = l.run.checkpoint;
-  return o;
-}
-
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return "";
@@ -144,8 +136,8 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
   // every variant's experiment is resolved (and so checked) before anything runs
   LaunchOptions base = opts.launch;
   if (!base.run.budget) base.run.budget = plan.budget;
-  config::Overrides overrides = BaseOverrides(base);
-  if (base.run.budget) overrides.budget = *base.run.budget;
+  // the base's transport fields are empty: each variant sets its own
+  const config::Overrides overrides = LaunchOverrides(base);
   std::vector<config::Experiment> experiments;
   for (const sweep::QosVariant& v : variants) {
     try {
