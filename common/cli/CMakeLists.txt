@@ -5,7 +5,8 @@ add_library(dcada_cli experiment_flags.cc describe_command.cc rollout_command.cc
 add_library(dcada::cli ALIAS dcada_cli)
 target_link_libraries(dcada_cli PUBLIC dcada::config dcada::eval dcada::train CLI11::CLI11 spdlog::spdlog
                                        nlohmann_json::nlohmann_json dcada::runtime
-                                       dcada::sweep_lib dcada::launch dcada::wire)
+                                       dcada::sweep_lib dcada::launch dcada::wire
+                                       dcada::policy)
 target_compile_definitions(dcada_cli PRIVATE DCADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(dcada dcada_main.cc)

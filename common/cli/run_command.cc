@@ -7,7 +7,7 @@
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
-#include "common/runtime/results.h"
+#include "common/results/results.h"
 #include "common/runtime/run_experiment.h"
 #include "common/sim/params.h"
 

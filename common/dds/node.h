@@ -1,8 +1,9 @@
 #pragma once
-// The DDS edges of the three state machines: each node owns one participant in the run's own
-// domain, converts between wire samples and protocol messages, feeds its machine and writes
-// what the machine sends. Entry points of the dcada_sim_server, dcada_robot_agent and
-// dcada_coordinator executables (docs/DISTRIBUTED.md).
+// The DDS kit shared by the three nodes: each node (sim_server/sim_node.cc,
+// robot_agent/robot_node.cc, coordinator/coordinator_node.cc) owns one participant in the run's
+// own domain, converts between wire samples and protocol messages, feeds its machine and writes
+// what the machine sends; NodeMain is the common main of their executables
+// (docs/DISTRIBUTED.md).
 
 #include <cstdint>
 #include <filesystem>
@@ -51,27 +52,14 @@ struct NodeCounters {
   std::map<std::string, TopicCounters> topics;  ///< per topic written, the status included
 };
 
-/// Each runs its node until the run is over and returns its counters; throws
+/// A node's run: runs its node until the run is over and returns its counters; throws
 /// std::runtime_error with a message for the user on any failure (after telling the others).
-NodeCounters RunSimNode(const NodeOptions& options);
-NodeCounters RunRobotNode(const NodeOptions& options);
-NodeCounters RunCoordinatorNode(const NodeOptions& options);
+/// RunSimNode, RunRobotNode and RunCoordinatorNode, each in its process's folder.
+using NodeRun = NodeCounters (*)(const NodeOptions& options);
 
-/// The whole main of one executable: flags (--config, --domain, --run-dir, --robot), logging,
-/// RUN/proc/<name>.json at exit; returns the exit status (0 ok, 1 failure, 2 usage or config).
-int NodeMain(int argc, char** argv, Role role);
-
-/// Topic names: one observation topic per robot, so that a robot's reader never matches another
-/// robot's observations.
-std::string ObservationTopic(int robot);
-inline constexpr const char* kRolloutStartTopic = "dcada_world_rollout_start";
-inline constexpr const char* kActionTopic = "dcada_world_action";
-inline constexpr const char* kAnnounceTopic = "dcada_team_announce";
-inline constexpr const char* kReturnTopic = "dcada_team_return";
-inline constexpr const char* kDecisionTopic = "dcada_team_decision";
-inline constexpr const char* kEventTopic = "dcada_team_event";
-inline constexpr const char* kReportTopic = "dcada_log_report";
-inline constexpr const char* kStatusTopic = "dcada_log_status";
-inline constexpr const char* kControlTopic = "dcada_log_control";
+/// The common part of each executable's main: flags (--config, --domain, --run-dir, --robot),
+/// logging, the experiment, run(options), RUN/proc/<name>.json at exit; returns the exit
+/// status (0 ok, 1 failure, 2 usage or config).
+int NodeMain(int argc, char** argv, Role role, NodeRun run);
 
 }  // namespace dcada::dds

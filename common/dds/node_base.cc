@@ -5,11 +5,9 @@
 
 #include <stdexcept>
 
-namespace dcada::dds {
+#include "common/protocol/topics.h"
 
-std::string ObservationTopic(int robot) {
-  return "dcada_world_observation_r" + std::to_string(robot);
-}
+namespace dcada::dds {
 
 namespace internal {
 
@@ -35,8 +33,10 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       team_qos_(MakeQos(transport_.team)),
       logger_qos_(MakeQos(transport_.logger)),
       control_qos_(ControlQos()) {
-  status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc, kStatusTopic);
-  control_topic_ = MakeTopic(participant_.get(), &dcada_dds_RunControl_desc, kControlTopic);
+  status_topic_ =
+      MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc, protocol::kStatusTopic);
+  control_topic_ =
+      MakeTopic(participant_.get(), &dcada_dds_RunControl_desc, protocol::kControlTopic);
   status_writer_ = MakeWriter(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get());
 }
 

@@ -62,7 +62,7 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
 
 }  // namespace
 
-int NodeMain(int argc, char** argv, Role role) {
+int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   const char* what = role == Role::kSimulator ? "the simulator server"
                      : role == Role::kRobot   ? "one robot agent"
                                               : "the coordinator";
@@ -102,18 +102,7 @@ int NodeMain(int argc, char** argv, Role role) {
   int status = 0;
   try {
     options.experiment = config::LoadExperiment(config_path);
-    NodeCounters counters;
-    switch (role) {
-      case Role::kSimulator:
-        counters = RunSimNode(options);
-        break;
-      case Role::kRobot:
-        counters = RunRobotNode(options);
-        break;
-      case Role::kCoordinator:
-        counters = RunCoordinatorNode(options);
-        break;
-    }
+    const NodeCounters counters = run(options);
     proc["status"] = "ok";
     proc["counters"] = CountersJson(counters);
   } catch (const config::ConfigError& e) {

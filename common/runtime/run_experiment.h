@@ -5,12 +5,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <optional>
-#include <string>
-#include <vector>
 
 #include "common/config/experiment.h"
 #include "common/nn/policy.h"
+#include "common/results/results.h"
 #include "common/runtime/in_memory_bus.h"
 #include "coordinator/run_log.h"
 
@@ -30,43 +28,10 @@ struct RunCallbacks {
   std::function<void(const RunProgress&)> on_progress;
 };
 
-/// Provenance recorded in metadata.json.
-struct RunInfo {
-  std::string command_line;
-  std::string policy_source;  ///< e.g. "checkpoint /path/mapping.pb" or "random-init(seed=0)"
-};
-
-/// The numbers of summary.json (see docs/METHODS.md for each field).
-struct RunSummary {
-  std::string env, level, method, ablation, stress;
-  std::uint64_t seed = 0;
-  std::uint64_t budget = 0;
-  std::uint64_t steps_used = 0;
-  std::uint64_t steps_nominal = 0;
-  std::uint64_t steps_evaluation = 0;
-  std::uint64_t steps_gradient = 0;
-  std::uint64_t episodes = 0;          ///< counted nominal episodes (not truncated)
-  std::uint64_t nominal_episodes = 0;  ///< all nominal episodes run
-  std::uint64_t truncated_episodes = 0;
-  /// over the counted nominal episodes; empty when there is none
-  std::optional<double> mean_reward, std_reward, success_rate, mean_progress, std_progress;
-  std::uint64_t rollouts = 0;
-  std::uint64_t scalar_feedback_bytes = 0;  ///< 8 bytes per return sent on the team channel
-  std::array<std::uint64_t, 4> accepted_updates{};
-  std::uint64_t decisions = 0;  ///< completed DC-Ada decisions (rounds x robots)
-  std::uint64_t rounds = 0;
-  std::uint64_t perturbations = 0;
-  std::array<std::uint64_t, 4> gradient_updates{};  ///< Adam steps per robot
-  int eval_seeds = 0;
-  int short_rollout_steps = 0;
-  std::uint64_t team_messages = 0;
-  std::uint64_t dropped_simulator = 0, dropped_robots = 0, dropped_coordinator = 0;
-  std::string task_metric;                 ///< delivered, rescued or coverage
-  std::vector<double> task_metric_values;  ///< per counted nominal episode
-  std::string policy_source;
-  double wall_seconds = 0.0;
-  double steps_per_second = 0.0;
-};
+/// The result types and files (common/results) under the names the runtime's callers use.
+using results::RunInfo;
+using results::RunSummary;
+using results::SummaryJson;
 
 /// Everything an in-process run produced.
 struct RunResult {

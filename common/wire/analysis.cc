@@ -4,6 +4,7 @@
 #include <set>
 #include <utility>
 
+#include "common/protocol/topics.h"
 #include "common/wire/rtps.h"
 
 namespace dcada::wire {
@@ -223,12 +224,12 @@ std::string_view ChannelName(Channel c) { return kChannelNames[static_cast<std::
 std::string_view KindName(Kind k) { return kKindNames[static_cast<std::size_t>(k)]; }
 
 Channel ChannelOfTopic(std::string_view topic) {
-  if (StartsWith(topic, "dcada_world_observation_r")) return Channel::kObservation;
-  if (topic == "dcada_world_action") return Channel::kAction;
-  if (topic == "dcada_world_rollout_start") return Channel::kRolloutStart;
-  if (StartsWith(topic, "dcada_world_")) return Channel::kWorldOther;
-  if (StartsWith(topic, "dcada_team_")) return Channel::kTeam;
-  if (StartsWith(topic, "dcada_log_")) return Channel::kLogger;
+  if (StartsWith(topic, protocol::kObservationTopicPrefix)) return Channel::kObservation;
+  if (topic == protocol::kActionTopic) return Channel::kAction;
+  if (topic == protocol::kRolloutStartTopic) return Channel::kRolloutStart;
+  if (StartsWith(topic, protocol::kWorldTopicPrefix)) return Channel::kWorldOther;
+  if (StartsWith(topic, protocol::kTeamTopicPrefix)) return Channel::kTeam;
+  if (StartsWith(topic, protocol::kLoggerTopicPrefix)) return Channel::kLogger;
   return Channel::kUnmapped;
 }
 

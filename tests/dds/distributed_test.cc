@@ -19,8 +19,8 @@
 
 #include "common/config/transport.h"
 #include "common/dds/dds_support.h"
-#include "common/dds/node.h"
 #include "common/launch/supervisor.h"
+#include "common/protocol/topics.h"
 
 namespace dcada::dds {
 namespace {
@@ -189,9 +189,9 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
   int coordinators = 0;
   for (const auto& [key, readers] : by_participant) {
     for (int r = 0; r < 4; ++r) {
-      if (readers.count(ObservationTopic(r)) != 0) robots[r] = readers;
+      if (readers.count(protocol::ObservationTopic(r)) != 0) robots[r] = readers;
     }
-    if (readers.count(kReportTopic) != 0) {
+    if (readers.count(protocol::kReportTopic) != 0) {
       coordinator = readers;
       ++coordinators;
     }
@@ -202,15 +202,16 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
     SCOPED_TRACE("robot " + std::to_string(r));
     for (int other = 0; other < 4; ++other) {
       // not even a reader on another robot's topic: those samples are never sent to it
-      EXPECT_EQ(readers.count(ObservationTopic(other)), other == r ? 1U : 0U);
+      EXPECT_EQ(readers.count(protocol::ObservationTopic(other)), other == r ? 1U : 0U);
     }
-    EXPECT_EQ(readers.count(kActionTopic), 0U);
-    const std::set<std::string> expected{ObservationTopic(r), kAnnounceTopic, kReturnTopic,
-                                         kDecisionTopic,      kEventTopic,    kControlTopic};
+    EXPECT_EQ(readers.count(protocol::kActionTopic), 0U);
+    const std::set<std::string> expected{protocol::ObservationTopic(r), protocol::kAnnounceTopic,
+                                         protocol::kReturnTopic,        protocol::kDecisionTopic,
+                                         protocol::kEventTopic,         protocol::kControlTopic};
     EXPECT_EQ(readers, expected);
   }
   // the coordinator reads reports and process statuses: no world-channel topic at all
-  EXPECT_EQ(coordinator, (std::set<std::string>{kReportTopic, kStatusTopic}));
+  EXPECT_EQ(coordinator, (std::set<std::string>{protocol::kReportTopic, protocol::kStatusTopic}));
 
   ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
   // and what each process counted: one observation per joint step, all of them its own

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/runtime/results.h"
+#include "common/results/results.h"
 #include "tests/config/temp_dir.h"
 #include "tests/runtime/runtime_test_util.h"
 
@@ -179,8 +179,10 @@ TEST(RunExperimentTest, TwoThreadsGiveTheSerialResults) {
   std::thread b([&] { t2 = RunInProcess(e2, p2); });
   a.join();
   b.join();
-  EXPECT_EQ(EpisodesJsonl(e1.env.kind, t1.log), EpisodesJsonl(e1.env.kind, s1.log));
-  EXPECT_EQ(EpisodesJsonl(e2.env.kind, t2.log), EpisodesJsonl(e2.env.kind, s2.log));
+  EXPECT_EQ(results::EpisodesJsonl(e1.env.kind, t1.log),
+            results::EpisodesJsonl(e1.env.kind, s1.log));
+  EXPECT_EQ(results::EpisodesJsonl(e2.env.kind, t2.log),
+            results::EpisodesJsonl(e2.env.kind, s2.log));
   EXPECT_EQ(t1.final_phi, s1.final_phi);
   EXPECT_EQ(t2.final_phi, s2.final_phi);
 }

@@ -1,4 +1,4 @@
-#include "common/runtime/results.h"
+#include "common/results/results.h"
 
 #include <spdlog/version.h>
 #include <sys/utsname.h>
@@ -8,11 +8,12 @@
 #include <array>
 #include <nlohmann/json.hpp>
 
+#include "common/core/atomic_file.h"
 #include "common/core/build_info.h"
 #include "common/eval/summary.h"
 #include "sim_server/sim_server.h"
 
-namespace dcada::runtime {
+namespace dcada::results {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -185,6 +186,23 @@ RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   return s;
 }
 
+RunSummary FinishSummary(const config::Experiment& experiment,
+                         const coord::Coordinator& coordinator, const PeerCounters& peers,
+                         double wall_seconds, const std::string& policy_source) {
+  const coord::RunLog& log = coordinator.log();
+  RunSummary s = Summarize(experiment, log);
+  s.short_rollout_steps = coordinator.short_rollout_steps();
+  s.policy_source = policy_source;
+  s.dropped_simulator = peers.dropped_simulator;
+  s.dropped_robots = peers.dropped_robots;
+  s.dropped_coordinator = coordinator.stats().dropped();
+  s.gradient_updates = peers.gradient_updates;
+  s.wall_seconds = wall_seconds;
+  s.steps_per_second =
+      wall_seconds > 0.0 ? static_cast<double>(log.steps_used) / wall_seconds : 0.0;
+  return s;
+}
+
 std::string SummaryJson(const RunSummary& s) {
   Json j;
   j["schema"] = "dcada.run_summary.v1";
@@ -264,4 +282,17 @@ std::string MetadataJson(const config::Experiment& exp, const RunInfo& info) {
   return j.dump(2).append("\n");
 }
 
-}  // namespace dcada::runtime
+void StartRunFiles(const std::filesystem::path& dir, const config::Experiment& experiment,
+                   const RunInfo& info) {
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / "summary.json");
+  core::WriteFileAtomic(dir / "metadata.json", MetadataJson(experiment, info));
+}
+
+void WriteRunFiles(const std::filesystem::path& dir, const config::Experiment& experiment,
+                   const coord::RunLog& log, const RunSummary& summary) {
+  core::WriteFileAtomic(dir / "episodes.jsonl", EpisodesJsonl(experiment.env.kind, log));
+  core::WriteFileAtomic(dir / "summary.json", SummaryJson(summary));
+}
+
+}  // namespace dcada::results

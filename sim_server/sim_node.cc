@@ -1,5 +1,7 @@
 // the simulator server's DDS edge: RolloutStart and Action in, one Observation topic per robot
 // and RolloutReport out; the action timeout, its fallback and the step round-trip times
+#include "sim_server/sim_node.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
+#include "common/protocol/topics.h"
 #include "sim_server/sim_server.h"
 
 namespace dcada::dds {
@@ -29,17 +32,19 @@ class SimNode : internal::NodeBase {
         sim_(options.experiment.env, options.experiment.sensors, options.experiment.stress) {
     const dds_entity_t p = participant_.get();
     for (int i = 0; i < protocol::kNumRobots; ++i) {
-      const dds_entity_t topic = MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(i));
+      const dds_entity_t topic =
+          MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(i));
       obs_writers_[static_cast<std::size_t>(i)] =
           MakeWriter(topic, &dcada_dds_Observation_desc, world_qos_.get());
     }
-    report_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic),
+    report_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
                                 &dcada_dds_RolloutReport_desc, logger_qos_.get());
     ListenForControl();
     // reliable whatever the world channel's QoS (coordinator_node.cc)
-    start_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic),
-                               team_qos_.get(), [this](const void* s) { OnStart(s); });
-    action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
+    start_reader_ =
+        MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
+                   team_qos_.get(), [this](const void* s) { OnStart(s); });
+    action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, protocol::kActionTopic),
                                 world_qos_.get(), [this](const void* s) { OnAction(s); });
     rtt_us_.reserve(1 << 16);
   }

@@ -1,16 +1,18 @@
 // the coordinator's DDS edge: RolloutReport and ProcessStatus in; RolloutStart, the four team
 // topics and RunControl out. It has no reader of observations or actions: they cannot reach it.
+#include "coordinator/coordinator_node.h"
+
 #include <spdlog/spdlog.h>
 
 #include <array>
 #include <map>
 #include <utility>
 
-#include "common/cli/policy_source.h"
-#include "common/core/atomic_file.h"
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
-#include "common/runtime/results.h"
+#include "common/policy/policy_source.h"
+#include "common/protocol/topics.h"
+#include "common/results/results.h"
 #include "coordinator/coordinator.h"
 
 namespace dcada::dds {
@@ -21,7 +23,7 @@ using PeerKey = std::pair<int, int>;  // (role, robot)
 
 // what the policy source of summary.json says; the coordinator never loads the policy
 std::string PolicyDescription(const config::Experiment& exp) {
-  return cli::DescribePolicy(cli::FindCheckpoint(exp.checkpoint), exp.seed);
+  return policy::DescribePolicy(policy::FindCheckpoint(exp.checkpoint), exp.seed);
 }
 
 class CoordinatorNode : internal::NodeBase {
@@ -32,14 +34,15 @@ class CoordinatorNode : internal::NodeBase {
     const dds_entity_t p = participant_.get();
     // a rollout start is sent reliably whatever the world channel's QoS: one lost start would
     // stall the run (it is one sample per rollout; the team QoS is reliable by validation)
-    start_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutStart_desc, kRolloutStartTopic),
-                               &dcada_dds_RolloutStart_desc, team_qos_.get());
-    announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, kAnnounceTopic);
-    return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, kReturnTopic);
-    decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, kDecisionTopic);
-    event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, kEventTopic);
+    start_writer_ =
+        MakeWriter(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
+                   &dcada_dds_RolloutStart_desc, team_qos_.get());
+    announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
+    return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, protocol::kReturnTopic);
+    decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, protocol::kDecisionTopic);
+    event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, protocol::kEventTopic);
     control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get());
-    report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, kReportTopic),
+    report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
                                 logger_qos_.get(), [this](const void* s) { OnReport(s); });
     status_reader_ =
         MakeReader(status_topic_, control_qos_.get(), [this](const void* s) { OnStatus(s); });
@@ -211,29 +214,23 @@ class CoordinatorNode : internal::NodeBase {
 
   void WriteResults(double seconds) {
     const config::Experiment& exp = options_.experiment;
-    const coord::RunLog& log = coordinator_.log();
-    runtime::RunSummary s = runtime::Summarize(exp, log);
-    s.short_rollout_steps = coordinator_.short_rollout_steps();
-    s.policy_source = PolicyDescription(exp);
-    s.dropped_coordinator = coordinator_.stats().dropped();
+    results::PeerCounters counts;
     for (const auto& [key, st] : peers_) {
       if (key.first == 0) {
-        s.dropped_simulator = st.dropped;
+        counts.dropped_simulator = st.dropped;
       } else {
-        s.dropped_robots += st.dropped;
-        s.gradient_updates[static_cast<std::size_t>(key.second)] = st.gradient_updates;
+        counts.dropped_robots += st.dropped;
+        counts.gradient_updates[static_cast<std::size_t>(key.second)] = st.gradient_updates;
       }
     }
-    s.wall_seconds = seconds;
-    s.steps_per_second = seconds > 0.0 ? static_cast<double>(log.steps_used) / seconds : 0.0;
-    runtime::RunInfo info;
+    results::RunInfo info;
     info.command_line = options_.command_line;
-    info.policy_source = s.policy_source;
+    info.policy_source = PolicyDescription(exp);
+    const results::RunSummary s =
+        results::FinishSummary(exp, coordinator_, counts, seconds, info.policy_source);
     const std::filesystem::path& dir = options_.run_dir;
-    std::filesystem::create_directories(dir);
-    core::WriteFileAtomic(dir / "metadata.json", runtime::MetadataJson(exp, info));
-    core::WriteFileAtomic(dir / "episodes.jsonl", runtime::EpisodesJsonl(exp.env.kind, log));
-    core::WriteFileAtomic(dir / "summary.json", runtime::SummaryJson(s));
+    results::StartRunFiles(dir, exp, info);
+    results::WriteRunFiles(dir, exp, coordinator_.log(), s);
     spdlog::info("coordinator: {} nominal episodes in {:.1f} s ({:.0f} steps/s); results in {}",
                  s.episodes, seconds, s.steps_per_second, dir.string());
   }

@@ -1,17 +1,21 @@
 // a robot agent's DDS edge: its own Observation topic and the four team topics in, Action out.
 // It has no reader on any other robot's observation topic, so those samples never reach it.
+#include "robot_agent/robot_node.h"
+
 #include <spdlog/spdlog.h>
 
-#include "common/cli/policy_source.h"
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
+#include "common/policy/policy_source.h"
+#include "common/protocol/topics.h"
 #include "robot_agent/robot_agent.h"
 
 namespace dcada::dds {
 namespace {
 
 std::unique_ptr<nn::Policy> LoadPolicy(const config::Experiment& exp, int robot) {
-  cli::PolicySource source = cli::ResolvePolicy(exp, cli::PolicyChoice::kCheckpoint, false);
+  policy::PolicySource source =
+      policy::ResolvePolicy(exp, policy::PolicyChoice::kCheckpoint, false);
   spdlog::info("robot {}: policy {}", robot, source.description);
   return std::move(source.policy);
 }
@@ -31,20 +35,20 @@ class RobotNode : internal::NodeBase {
         policy_(LoadPolicy(options.experiment, options.robot)),
         agent_(RobotConfigOf(options), *policy_) {
     const dds_entity_t p = participant_.get();
-    action_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, kActionTopic),
+    action_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, protocol::kActionTopic),
                                 &dcada_dds_Action_desc, world_qos_.get());
     ListenForControl();
-    obs_reader_ =
-        MakeReader(MakeTopic(p, &dcada_dds_Observation_desc, ObservationTopic(options.robot)),
-                   world_qos_.get(), [this](const void* s) { OnObservation(s); });
+    obs_reader_ = MakeReader(
+        MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(options.robot)),
+        world_qos_.get(), [this](const void* s) { OnObservation(s); });
     team_readers_[0] = TeamReader<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>(
-        &dcada_dds_RolloutAnnounce_desc, kAnnounceTopic);
+        &dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
     team_readers_[1] = TeamReader<dcada_dds_RolloutReturn, protocol::RolloutReturn>(
-        &dcada_dds_RolloutReturn_desc, kReturnTopic);
+        &dcada_dds_RolloutReturn_desc, protocol::kReturnTopic);
     team_readers_[2] = TeamReader<dcada_dds_DecisionResult, protocol::DecisionResult>(
-        &dcada_dds_DecisionResult_desc, kDecisionTopic);
+        &dcada_dds_DecisionResult_desc, protocol::kDecisionTopic);
     team_readers_[3] = TeamReader<dcada_dds_TeamEvent, protocol::TeamEvent>(
-        &dcada_dds_TeamEvent_desc, kEventTopic);
+        &dcada_dds_TeamEvent_desc, protocol::kEventTopic);
   }
 
   NodeCounters Run() {

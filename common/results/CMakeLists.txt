@@ -1,0 +1,8 @@
+# the result files of a run (dcada::results), below both runtimes: the in-process run and the
+# coordinator's DDS node
+add_library(dcada_results results.cc)
+add_library(dcada::results ALIAS dcada_results)
+target_link_libraries(dcada_results
+  PUBLIC dcada::coordinator_lib dcada::config
+  PRIVATE dcada::sim_server_lib dcada::eval spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_definitions(dcada_results PRIVATE DCADA_PROTOBUF_VERSION="${Protobuf_VERSION}")

@@ -1,0 +1,99 @@
+#pragma once
+// The result files of a run (summary.json, episodes.jsonl, metadata.json), one home for both
+// runtimes: the in-process run (common/runtime) and the coordinator's DDS node.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config/experiment.h"
+#include "common/sim/params.h"
+#include "coordinator/coordinator.h"
+#include "coordinator/run_log.h"
+
+namespace dcada::results {
+
+/// Provenance recorded in metadata.json.
+struct RunInfo {
+  std::string command_line;
+  std::string policy_source;  ///< e.g. "checkpoint /path/mapping.pb" or "random-init(seed=0)"
+};
+
+/// The numbers of summary.json (see docs/METHODS.md for each field).
+struct RunSummary {
+  std::string env, level, method, ablation, stress;
+  std::uint64_t seed = 0;
+  std::uint64_t budget = 0;
+  std::uint64_t steps_used = 0;
+  std::uint64_t steps_nominal = 0;
+  std::uint64_t steps_evaluation = 0;
+  std::uint64_t steps_gradient = 0;
+  std::uint64_t episodes = 0;          ///< counted nominal episodes (not truncated)
+  std::uint64_t nominal_episodes = 0;  ///< all nominal episodes run
+  std::uint64_t truncated_episodes = 0;
+  /// over the counted nominal episodes; empty when there is none
+  std::optional<double> mean_reward, std_reward, success_rate, mean_progress, std_progress;
+  std::uint64_t rollouts = 0;
+  std::uint64_t scalar_feedback_bytes = 0;  ///< 8 bytes per return sent on the team channel
+  std::array<std::uint64_t, 4> accepted_updates{};
+  std::uint64_t decisions = 0;  ///< completed DC-Ada decisions (rounds x robots)
+  std::uint64_t rounds = 0;
+  std::uint64_t perturbations = 0;
+  std::array<std::uint64_t, 4> gradient_updates{};  ///< Adam steps per robot
+  int eval_seeds = 0;
+  int short_rollout_steps = 0;
+  std::uint64_t team_messages = 0;
+  std::uint64_t dropped_simulator = 0, dropped_robots = 0, dropped_coordinator = 0;
+  std::string task_metric;                 ///< delivered, rescued or coverage
+  std::vector<double> task_metric_values;  ///< per counted nominal episode
+  std::string policy_source;
+  double wall_seconds = 0.0;
+  double steps_per_second = 0.0;
+};
+
+/// What the simulator and the robots counted, for summary.json: read from the machines in one
+/// process, or from the final ProcessStatus of each process over DDS.
+struct PeerCounters {
+  std::uint64_t dropped_simulator = 0;
+  std::uint64_t dropped_robots = 0;                 ///< summed over the robots
+  std::array<std::uint64_t, 4> gradient_updates{};  ///< per robot
+};
+
+/// The name of the threshold-sensitivity metric of an environment: delivered (warehouse),
+/// rescued (search_rescue) or coverage (mapping).
+std::string TaskMetricName(sim::EnvKind kind);
+
+/// The run's aggregates from the coordinator's log (no timing fields).
+RunSummary Summarize(const config::Experiment& experiment, const coord::RunLog& log);
+
+/// The whole summary of a finished run: Summarize over the coordinator's log, then what the
+/// coordinator, the peers and the clock add. Both runtimes build summary.json with this.
+RunSummary FinishSummary(const config::Experiment& experiment,
+                         const coord::Coordinator& coordinator, const PeerCounters& peers,
+                         double wall_seconds, const std::string& policy_source);
+
+/// summary.json: one JSON object (pretty-printed, fixed key order, stable schema).
+std::string SummaryJson(const RunSummary& summary);
+
+/// episodes.jsonl: one line per rollout in the order they ran (nominal episodes, evaluation
+/// and gradient rollouts, each with a `purpose`) and one `decision` line after each decision's
+/// last rollout. Deterministic: no wall-clock field.
+std::string EpisodesJsonl(sim::EnvKind kind, const coord::RunLog& log);
+
+/// metadata.json: time, host, platform, compiler, library versions, git revision, the command
+/// line, the policy source and the full resolved config.
+std::string MetadataJson(const config::Experiment& experiment, const RunInfo& info);
+
+/// Before a run: creates dir, removes a stale summary.json (its presence marks a finished
+/// run) and writes metadata.json atomically.
+void StartRunFiles(const std::filesystem::path& dir, const config::Experiment& experiment,
+                   const RunInfo& info);
+
+/// After a run: episodes.jsonl, then summary.json (last), each written atomically.
+void WriteRunFiles(const std::filesystem::path& dir, const config::Experiment& experiment,
+                   const coord::RunLog& log, const RunSummary& summary);
+
+}  // namespace dcada::results

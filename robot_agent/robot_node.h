@@ -1,0 +1,12 @@
+#pragma once
+// The robot agent's DDS node (robot_node.cc), run by the main of dcada_robot_agent.
+
+#include "common/dds/node.h"
+
+namespace dcada::dds {
+
+/// Runs this process's node until the run is over and returns its counters; throws
+/// std::runtime_error with a message for the user on any failure (after telling the others).
+NodeCounters RunRobotNode(const NodeOptions& options);
+
+}  // namespace dcada::dds
