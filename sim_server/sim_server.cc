@@ -153,28 +153,4 @@ void SimServer::SendReport(protocol::Outbox* out) {
   rep.dropped_messages = static_cast<std::uint32_t>(stats_.dropped());
 }
 
-std::vector<std::pair<std::string, double>> NamedCounters(sim::EnvKind kind,
-                                                          const protocol::RolloutReport& r) {
-  switch (kind) {
-    case sim::EnvKind::kWarehouse:
-      return {{"delivered", r.delivered},
-              {"picked_up", r.picked_up},
-              {"collisions", r.collisions},
-              {"rejected_moves", r.rejected_moves}};
-    case sim::EnvKind::kSearchRescue:
-      return {{"found", r.found},
-              {"rescued", r.rescued},
-              {"health_rescued", r.health_rescued},
-              {"coverage", r.coverage},
-              {"collisions", r.collisions},
-              {"rejected_moves", r.rejected_moves}};
-    case sim::EnvKind::kMapping:
-      return {{"coverage", r.coverage},
-              {"explored_cells", r.explored_cells},
-              {"collisions", r.collisions},
-              {"rejected_moves", r.rejected_moves}};
-  }
-  return {};
-}
-
 }  // namespace dcada::simserver

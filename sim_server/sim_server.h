@@ -81,9 +81,4 @@ class SimServer {
   double prefix_ = 0.0;      // discounted return at prefix_steps
 };
 
-/// The environment's named counters of a report, with the names and in the order of
-/// sim::World::Counters for that environment (for logs).
-std::vector<std::pair<std::string, double>> NamedCounters(sim::EnvKind kind,
-                                                          const protocol::RolloutReport& report);
-
 }  // namespace dcada::simserver

@@ -3,6 +3,6 @@
 add_library(dcada_results results.cc)
 add_library(dcada::results ALIAS dcada_results)
 target_link_libraries(dcada_results
-  PUBLIC dcada::coordinator_lib dcada::config
-  PRIVATE dcada::sim_server_lib dcada::eval spdlog::spdlog nlohmann_json::nlohmann_json)
+  PUBLIC dcada::coordinator_lib dcada::config dcada::protocol
+  PRIVATE dcada::eval spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(dcada_results PRIVATE DCADA_PROTOBUF_VERSION="${Protobuf_VERSION}")

@@ -11,7 +11,7 @@
 #include "common/core/atomic_file.h"
 #include "common/core/build_info.h"
 #include "common/eval/summary.h"
-#include "sim_server/sim_server.h"
+#include "common/protocol/messages.h"
 
 namespace dcada::results {
 namespace {
@@ -66,7 +66,7 @@ Json RolloutLine(sim::EnvKind kind, const coord::RolloutRecord& r) {
     j["progress"] = rep.progress;
     j["steps"] = rep.steps;
     j["truncated"] = r.truncated;
-    for (const auto& [name, value] : simserver::NamedCounters(kind, rep)) j[name] = value;
+    for (const auto& [name, value] : NamedCounters(kind, rep)) j[name] = value;
     if (r.return_broadcast) j["prefix_return"] = rep.prefix_discounted_ret;
     return j;
   }
@@ -125,6 +125,30 @@ std::string Version(int major, int minor, int patch) {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, double>> NamedCounters(sim::EnvKind kind,
+                                                          const protocol::RolloutReport& r) {
+  switch (kind) {
+    case sim::EnvKind::kWarehouse:
+      return {{"delivered", r.delivered},
+              {"picked_up", r.picked_up},
+              {"collisions", r.collisions},
+              {"rejected_moves", r.rejected_moves}};
+    case sim::EnvKind::kSearchRescue:
+      return {{"found", r.found},
+              {"rescued", r.rescued},
+              {"health_rescued", r.health_rescued},
+              {"coverage", r.coverage},
+              {"collisions", r.collisions},
+              {"rejected_moves", r.rejected_moves}};
+    case sim::EnvKind::kMapping:
+      return {{"coverage", r.coverage},
+              {"explored_cells", r.explored_cells},
+              {"collisions", r.collisions},
+              {"rejected_moves", r.rejected_moves}};
+  }
+  return {};
+}
 
 std::string TaskMetricName(sim::EnvKind kind) {
   switch (kind) {

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/config/experiment.h"
+#include "common/protocol/messages.h"
 #include "common/sim/params.h"
 #include "coordinator/coordinator.h"
 #include "coordinator/run_log.h"
@@ -61,6 +63,11 @@ struct PeerCounters {
   std::uint64_t dropped_robots = 0;                 ///< summed over the robots
   std::array<std::uint64_t, 4> gradient_updates{};  ///< per robot
 };
+
+/// The environment's named counters of a report, with the names and in the order of
+/// sim::World::Counters for that environment (episodes.jsonl, logs).
+std::vector<std::pair<std::string, double>> NamedCounters(sim::EnvKind kind,
+                                                          const protocol::RolloutReport& report);
 
 /// The name of the threshold-sensitivity metric of an environment: delivered (warehouse),
 /// rescued (search_rescue) or coverage (mapping).

@@ -4,6 +4,7 @@
 // equal the committed ones. A change that alters results on purpose regenerates the file with
 //   DCADA_WRITE_FINGERPRINTS=1 build/tests/fingerprint/fingerprint_test
 // and says so in its commit (docs/PERFORMANCE.md lists the documented changes).
+// DCADA_FINGERPRINT_BIN=DIR runs the dcada of another build (e.g. to fingerprint a baseline).
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -64,7 +65,9 @@ std::vector<Line> ReadLines() {
 
 // runs `dcada <command> <flags> --out dir` and returns its exit status
 int RunDcada(const Line& l, const fs::path& dir) {
-  std::vector<std::string> args{std::string(DCADA_BINARY_DIR) + "/dcada", l.command};
+  const char* bin = std::getenv("DCADA_FINGERPRINT_BIN");
+  std::vector<std::string> args{std::string(bin != nullptr ? bin : DCADA_BINARY_DIR) + "/dcada",
+                                l.command};
   args.insert(args.end(), l.flags.begin(), l.flags.end());
   args.insert(args.end(), {"--out", dir.string(), "--log-level", "warn"});
   const fs::path log = dir.string() + ".log";
@@ -86,7 +89,7 @@ int RunDcada(const Line& l, const fs::path& dir) {
 // summary.json without what measures time or names a path of this machine
 std::string ComparableSummary(const fs::path& file) {
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(ReadFile(file));
-  for (const char* key : {"wall_seconds", "steps_per_second", "policy_source"}) j.erase(key);
+  for (const char* key : {"wall_seconds", "steps_per_second", "policy"}) j.erase(key);
   return j.dump();
 }
 

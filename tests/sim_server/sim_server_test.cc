@@ -11,6 +11,7 @@
 #include "common/config/experiment.h"
 #include "common/eval/controller.h"
 #include "common/eval/episode.h"
+#include "common/results/results.h"
 
 namespace dcada::simserver {
 namespace {
@@ -139,7 +140,7 @@ TEST(SimServerTest, ReportEqualsRunEpisodeWithTheSameActions) {
     EXPECT_EQ(rep.success, ref.success) << env;
     EXPECT_EQ(rep.progress, ref.progress) << env;
     EXPECT_TRUE(rep.done);
-    const auto named = NamedCounters(e.env.kind, rep);
+    const auto named = results::NamedCounters(e.env.kind, rep);
     ASSERT_EQ(named.size(), ref.counters.size()) << env;
     for (std::size_t k = 0; k < named.size(); ++k) {
       EXPECT_EQ(named[k].first, ref.counters[k].first) << env;
