@@ -6,7 +6,8 @@
 
 namespace dcada::nn {
 
-// Helpers for the policy's tanh-squashed diagonal Gaussian over the 2-D action (SPEC §3):
+// Helpers for the policy's tanh-squashed diagonal Gaussian over the 2-D action
+// (docs/PRETRAINING.md §Policy):
 // u ~ N(mean, diag(sigma^2)) with sigma = exp(log_std), action = tanh(u). Inputs and gradients
 // are float (as the networks produce and consume them); every value is computed in double and
 // log-probabilities and entropies are returned in double.

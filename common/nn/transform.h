@@ -5,7 +5,7 @@
 
 namespace dcada::nn {
 
-/// Observation transform g_phi (SPEC §4), a residual bottleneck with LayerNorm:
+/// Observation transform g_phi (docs/METHODS.md §Transform), a residual bottleneck with LayerNorm:
 ///   z     = LayerNorm(ReLU(W_e o + b_e))   d -> latent (32), LayerNorm gain g and bias beta
 ///   h     = ReLU(W_h z + b_h)              latent -> hidden (32)
 ///   o_hat = o + (W_d h + b_d)              hidden -> d

@@ -45,7 +45,7 @@ struct SensorSuite {
 
 using TeamSensors = std::array<SensorSuite, kNumRobots>;
 
-/// Observation-stress condition applied on top of the sensors (SPEC §2, targeted H3 suite).
+/// Observation-stress condition applied on top of the sensors (docs/SIMULATOR.md §Stress).
 struct StressParams {
   std::string name = "clean";
   double noise_std = 0.0;     ///< Gaussian noise added to every feature

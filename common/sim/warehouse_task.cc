@@ -9,7 +9,7 @@
 namespace dcada::sim {
 namespace {
 
-// the constant of the shaping term 0.01 * sum_i (20 - dist_i) in SPEC §2
+// the constant of the shaping term 0.01 * sum_i (20 - dist_i) in docs/SIMULATOR.md §Rewards
 constexpr double kShapingOffset = 20.0;
 
 class WarehouseTask final : public Task {

@@ -1,4 +1,4 @@
-// each reward term of SPEC §2 on hand-built states
+// each reward term of docs/SIMULATOR.md §Rewards on hand-built states
 #include <gtest/gtest.h>
 
 #include <cmath>
