@@ -17,6 +17,26 @@ std::uint8_t EnumToWire(E e) {
   return static_cast<std::uint8_t>(e);
 }
 
+// Field-count parity between each IDL type (the C struct idlc generates from idl/dcada.idl) and
+// its protocol struct, so that a field added on one side only fails to compile here, next to
+// the conversion that must carry it. A sequence or array counts as one field.
+template <class Wire, class Plain>
+constexpr bool SameFieldCount(int plain_extra = 0) {
+  return static_cast<int>(protocol::internal::FieldCount<Wire>()) + plain_extra ==
+         static_cast<int>(protocol::internal::FieldCount<Plain>());
+}
+
+static_assert(SameFieldCount<dcada_dds_RolloutStart, protocol::RolloutStart>());
+// Observation::dim travels as the length of the values sequence
+static_assert(SameFieldCount<dcada_dds_Observation, protocol::Observation>(1));
+// Action::a (two floats) travels as a0 and a1
+static_assert(SameFieldCount<dcada_dds_Action, protocol::Action>(-1));
+static_assert(SameFieldCount<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>());
+static_assert(SameFieldCount<dcada_dds_RolloutReturn, protocol::RolloutReturn>());
+static_assert(SameFieldCount<dcada_dds_DecisionResult, protocol::DecisionResult>());
+static_assert(SameFieldCount<dcada_dds_TeamEvent, protocol::TeamEvent>());
+static_assert(SameFieldCount<dcada_dds_RolloutReport, protocol::RolloutReport>());
+
 }  // namespace
 
 void ToWire(const protocol::RolloutStart& m, dcada_dds_RolloutStart* w) {

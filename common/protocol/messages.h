@@ -53,6 +53,7 @@ struct RolloutStart {
   std::int32_t max_steps = 0;
   std::int32_t prefix_steps = 0;  ///< report the discounted return after this many steps (0: no)
   double gamma = 1.0;             ///< discount of the discounted returns in the report
+  bool operator==(const RolloutStart&) const = default;
 };
 
 /// simulator -> robot `robot` only: its own observation before step `step`.
@@ -62,6 +63,7 @@ struct Observation {
   std::int32_t robot = 0;
   std::int32_t dim = 0;  ///< valid entries of values (a bounded sequence on DDS)
   std::array<float, kMaxObsDim> values{};
+  bool operator==(const Observation&) const = default;
 };
 
 /// robot -> simulator: the robot's action for step `step`, each component in [-1, 1].
@@ -70,6 +72,7 @@ struct Action {
   std::int32_t step = 0;
   std::int32_t robot = 0;
   std::array<float, 2> a{};
+  bool operator==(const Action&) const = default;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -85,6 +88,7 @@ struct RolloutAnnounce {
   std::int32_t candidate = kNone;  ///< candidate index m (kCandidate), else kNone
   std::uint32_t round = 0;         ///< adaptation round (or nominal episode index)
   std::uint32_t repeat = 0;        ///< evaluation seed index s in [0, S)
+  bool operator==(const RolloutAnnounce&) const = default;
 };
 
 /// The scalar return of a finished rollout (8 bytes of scalar feedback).
@@ -94,6 +98,7 @@ struct RolloutReturn {
   Purpose purpose = Purpose::kNominal;
   ReturnKind kind = ReturnKind::kTotal;
   double value = 0.0;
+  bool operator==(const RolloutReturn&) const = default;
 };
 
 /// The outcome of robot `robot`'s decision in `round`: the accepted candidate, or kNone.
@@ -102,6 +107,7 @@ struct DecisionResult {
   std::uint32_t round = 0;
   std::int32_t robot = kNone;
   std::int32_t accepted = kNone;
+  bool operator==(const DecisionResult&) const = default;
 };
 
 /// A small-integer event (see EventKind).
@@ -111,6 +117,7 @@ struct TeamEvent {
   std::int32_t robot = kNone;
   std::uint32_t round = 0;
   std::int32_t count = 0;
+  bool operator==(const TeamEvent&) const = default;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -139,6 +146,7 @@ struct RolloutReport {
   double health_rescued = 0.0;
   double coverage = 0.0;
   std::uint32_t dropped_messages = 0;  ///< the simulator's count of dropped messages so far
+  bool operator==(const RolloutReport&) const = default;
 };
 
 // ---------------------------------------------------------------------------------------------

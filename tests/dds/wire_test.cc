@@ -9,6 +9,94 @@
 namespace dcada::dds {
 namespace {
 
+// FromWire(ToWire(m)) is accepted and equals m
+template <class Wire, class Plain>
+void ExpectRoundTrip(const Plain& m) {
+  Wire w{};
+  ToWire(m, &w);
+  Plain back;
+  ASSERT_TRUE(FromWire(w, &back));
+  EXPECT_EQ(back, m);
+}
+
+// the field counts this test sets: a field added to a message must be set below too
+static_assert(protocol::internal::FieldCount<protocol::RolloutStart>() == 5);
+static_assert(protocol::internal::FieldCount<protocol::Observation>() == 5);
+static_assert(protocol::internal::FieldCount<protocol::Action>() == 4);
+static_assert(protocol::internal::FieldCount<protocol::RolloutAnnounce>() == 7);
+static_assert(protocol::internal::FieldCount<protocol::RolloutReturn>() == 5);
+static_assert(protocol::internal::FieldCount<protocol::DecisionResult>() == 4);
+static_assert(protocol::internal::FieldCount<protocol::TeamEvent>() == 5);
+static_assert(protocol::internal::FieldCount<protocol::RolloutReport>() == 20);
+
+// every field of every message set to a value of its own (none equal to its default), so a
+// field that ToWire or FromWire forgets comes back different
+TEST(Wire, EveryFieldOfEveryMessageRoundTrips) {
+  const protocol::RolloutStart start{101, 0x0123456789ABCDEFULL, 102, 103, 0.875};
+  ExpectRoundTrip<dcada_dds_RolloutStart>(start);
+
+  protocol::Observation obs{201, 202, 3, protocol::kMaxObsDim, {}};
+  for (int i = 0; i < protocol::kMaxObsDim; ++i) {
+    obs.values[static_cast<std::size_t>(i)] = 0.25F * static_cast<float>(i) + 1.0F;
+  }
+  ExpectRoundTrip<dcada_dds_Observation>(obs);
+
+  const protocol::Action action{301, 302, 2, {0.5F, -0.75F}};
+  ExpectRoundTrip<dcada_dds_Action>(action);
+
+  const protocol::RolloutAnnounce ann{401, 402, protocol::Purpose::kGradient, 1, 404, 405, 406};
+  ExpectRoundTrip<dcada_dds_RolloutAnnounce>(ann);
+
+  const protocol::RolloutReturn ret{501, 502, protocol::Purpose::kCandidate,
+                                    protocol::ReturnKind::kDiscounted, -5.03125};
+  ExpectRoundTrip<dcada_dds_RolloutReturn>(ret);
+
+  const protocol::DecisionResult dec{601, 602, 3, 604};
+  ExpectRoundTrip<dcada_dds_DecisionResult>(dec);
+
+  const protocol::TeamEvent ev{701, protocol::EventKind::kPerturb, 2, 703, 704};
+  ExpectRoundTrip<dcada_dds_TeamEvent>(ev);
+
+  // the two booleans take opposite values, then swap, so neither can stand in for the other
+  protocol::RolloutReport rep{.rollout_id = 801,
+                              .episode_seed = 0xFEDCBA9876543210ULL,
+                              .steps = 802,
+                              .max_steps = 803,
+                              .done = true,
+                              .success = false,
+                              .ret = 804.5,
+                              .discounted_ret = 805.25,
+                              .prefix_discounted_ret = 806.125,
+                              .progress = 0.8125,
+                              .delivered = 807,
+                              .picked_up = 808,
+                              .collisions = 809,
+                              .found = 810,
+                              .rescued = 811,
+                              .rejected_moves = 812,
+                              .explored_cells = 813,
+                              .health_rescued = 814.0625,
+                              .coverage = 0.53125,
+                              .dropped_messages = 815};
+  ExpectRoundTrip<dcada_dds_RolloutReport>(rep);
+  rep.done = false;
+  rep.success = true;
+  ExpectRoundTrip<dcada_dds_RolloutReport>(rep);
+}
+
+TEST(Wire, AMessageThatDiffersInOneFieldIsNotEqual) {
+  // operator== compares every field (a defaulted comparison that a test can rely on)
+  protocol::RolloutReport a;
+  protocol::RolloutReport b;
+  EXPECT_EQ(a, b);
+  b.dropped_messages = 1;
+  EXPECT_NE(a, b);
+  protocol::Observation o;
+  protocol::Observation p;
+  p.values[protocol::kMaxObsDim - 1] = 1.0F;
+  EXPECT_NE(o, p);
+}
+
 TEST(Wire, ObservationRoundTripsAndBorrowsItsValues) {
   protocol::Observation obs;
   obs.rollout_id = 7;
