@@ -13,9 +13,9 @@ namespace {
 constexpr std::uint64_t kDecisionTag = 0x44454349ULL;  // "DECI"
 constexpr std::uint64_t kGradientTag = 0x47524144ULL;  // "GRAD"
 
-[[noreturn]] void Invalid(const std::string& method, const char* what) {
+[[noreturn]] void Invalid(config::Method method, const char* what) {
   std::string msg = "coordinator: method '";
-  msg.append(method).append("': ").append(what);
+  msg.append(config::MethodName(method)).append("': ").append(what);
   throw std::invalid_argument(msg);
 }
 
@@ -44,24 +44,29 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
       eval_seeds_(std::max(config.method.eval_seeds, 1)),
       gamma_(config.method.gamma > 0.0 ? config.method.gamma : 1.0) {
   const config::MethodParams& m = config.method;
-  if (config.horizon < 1) Invalid(m.name, "horizon must be at least 1");
-  if (m.name == "dcada") {
-    schedule_ = Schedule::kDcAda;
-  } else if (m.name == "random_perturb") {
-    schedule_ = Schedule::kRandomPerturb;
-  } else if (m.name == "local_ft") {
-    schedule_ = Schedule::kLocalFt;
-  } else if (m.name != "shared" && m.name != "obs_norm") {
-    Invalid(m.name, "unknown method");
+  if (config.horizon < 1) Invalid(m.kind, "horizon must be at least 1");
+  switch (m.kind) {
+    case config::Method::kDcada:
+      schedule_ = Schedule::kDcAda;
+      break;
+    case config::Method::kRandomPerturb:
+      schedule_ = Schedule::kRandomPerturb;
+      break;
+    case config::Method::kLocalFt:
+      schedule_ = Schedule::kLocalFt;
+      break;
+    case config::Method::kShared:
+    case config::Method::kObsNorm:
+      break;
   }
   if (schedule_ != Schedule::kNominalOnly && m.update_interval < 1) {
-    Invalid(m.name, "update_interval must be at least 1");
+    Invalid(m.kind, "update_interval must be at least 1");
   }
   if (schedule_ == Schedule::kDcAda && candidates_ < 1) {
-    Invalid(m.name, "candidates must be at least 1");
+    Invalid(m.kind, "candidates must be at least 1");
   }
   if (schedule_ == Schedule::kDcAda || schedule_ == Schedule::kLocalFt) {
-    if (!(m.short_rollout_fraction > 0.0)) Invalid(m.name, "short_rollout_fraction must be > 0");
+    if (!(m.short_rollout_fraction > 0.0)) Invalid(m.kind, "short_rollout_fraction must be > 0");
     tc_ = ShortRolloutSteps(config.horizon, m.short_rollout_fraction);
   }
 }

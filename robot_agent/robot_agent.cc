@@ -10,7 +10,8 @@ namespace dcada::robot {
 namespace {
 
 bool UsesTransform(const config::MethodParams& m) {
-  return m.name == "dcada" || m.name == "random_perturb" || m.name == "local_ft";
+  using config::Method;
+  return m.kind == Method::kDcada || m.kind == Method::kRandomPerturb || m.kind == Method::kLocalFt;
 }
 
 }  // namespace
@@ -24,7 +25,7 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
     : config_(config),
       policy_(policy),
       uses_transform_(UsesTransform(config.method)),
-      candidates_(config.method.name == "dcada" ? config.method.candidates : 0),
+      candidates_(config.method.kind == config::Method::kDcada ? config.method.candidates : 0),
       sigma_(static_cast<float>(config.method.sigma)),
       step_(static_cast<float>(config.method.alpha * config.method.sigma)),
       transform_(policy.arch().obs_dim),
@@ -47,7 +48,7 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
   noise_ = Eigen::MatrixXf::Zero(p, std::max(candidates_, 0));
   scratch_noise_ = Eigen::VectorXf::Zero(p);
   delta_ = Eigen::VectorXf::Zero(p);
-  if (config.method.name == "local_ft") {
+  if (config.method.kind == config::Method::kLocalFt) {
     FineTuneParams ft;
     ft.learning_rate = static_cast<float>(config.method.learning_rate);
     ft.grad_clip = static_cast<float>(config.method.grad_clip);

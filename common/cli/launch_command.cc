@@ -267,9 +267,9 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   spdlog::info(
       "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "
       "processes on domain {} -> {}",
-      sim::EnvName(exp.env.kind), exp.level, exp.method.name, exp.method.ablation, exp.stress.name,
-      exp.seed, exp.budget, policy_source, exp.transport.profile, specs.size(), domain,
-      run.string());
+      sim::EnvName(exp.env.kind), exp.level, config::MethodName(exp.method.kind),
+      exp.method.ablation, exp.stress.name, exp.seed, exp.budget, policy_source,
+      exp.transport.profile, specs.size(), domain, run.string());
 
   // start and supervise; Ctrl-C and SIGTERM stop the children in order
   const launch::StopSignals signals;

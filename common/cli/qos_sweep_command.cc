@@ -167,7 +167,8 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
   meta["variants_file"] = variants_file.string();
   meta["base"] = base.run.experiment.config_file;
   meta["experiment"] = std::string(sim::EnvName(first.env.kind)) + " " + first.level + " " +
-                       first.method.name + " seed " + std::to_string(first.seed);
+                       std::string(config::MethodName(first.method.kind)) + " seed " +
+                       std::to_string(first.seed);
   meta["budget"] = first.budget;
   meta["capture"] = base.capture;
   meta["variants"] = Json::array();

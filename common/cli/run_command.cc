@@ -24,8 +24,8 @@ int RunRun(const RunOptions& opts, std::ostream& out) {
   const PolicySource source =
       ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.checkpoint.empty());
   spdlog::info("run: {} {} {} {} ({}) seed {} budget {} with {} -> {}", sim::EnvName(exp.env.kind),
-               exp.level, exp.method.name, exp.method.ablation, exp.stress.name, exp.seed,
-               exp.budget, source.description, opts.out);
+               exp.level, config::MethodName(exp.method.kind), exp.method.ablation, exp.stress.name,
+               exp.seed, exp.budget, source.description, opts.out);
 
   // progress on stderr at most every progress_seconds, with an ETA from the steps so far
   runtime::RunCallbacks callbacks;

@@ -1,13 +1,39 @@
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace dcada::config {
+
+/// The methods the code implements (SPEC §5), in the order of SPEC §5. Parsed once, from the
+/// config's method name; names appear only at the edges (configs, flags, JSON, sweep paths).
+enum class Method : std::uint8_t { kDcada, kRandomPerturb, kObsNorm, kLocalFt, kShared };
+
+/// Every method's name, indexed by Method.
+inline constexpr std::array<std::string_view, 5> kMethodNames = {"dcada", "random_perturb",
+                                                                 "obs_norm", "local_ft", "shared"};
+
+/// "dcada", "random_perturb", "obs_norm", "local_ft" or "shared".
+constexpr std::string_view MethodName(Method m) {
+  return kMethodNames[static_cast<std::size_t>(m)];
+}
+
+/// The method named `name`, or nullopt for a name that is not a method.
+constexpr std::optional<Method> ParseMethod(std::string_view name) {
+  for (std::size_t i = 0; i < kMethodNames.size(); ++i) {
+    if (kMethodNames[i] == name) return static_cast<Method>(i);
+  }
+  return std::nullopt;
+}
 
 /// Hyperparameters of one method (SPEC §5), resolved from configs/methods.pbtxt, the ablation
 /// and the experiment's overrides. A field the method does not use is zero (false).
 struct MethodParams {
-  std::string name;                     ///< dcada, random_perturb, obs_norm, local_ft or shared
+  Method kind = Method::kShared;        ///< the method these parameters are for
   std::string ablation;                 ///< "none" or a design ablation of dcada (no_crn, m1, ...)
   int update_interval = 0;              ///< K, episodes between adaptation rounds
   int candidates = 0;                   ///< M

@@ -141,7 +141,7 @@ RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   RunSummary s;
   s.env = std::string(sim::EnvName(exp.env.kind));
   s.level = exp.level;
-  s.method = exp.method.name;
+  s.method = std::string(config::MethodName(exp.method.kind));
   s.ablation = exp.method.ablation;
   s.stress = exp.stress.name;
   s.seed = exp.seed;

@@ -76,7 +76,7 @@ bool IsFinished(const std::filesystem::path& dir, const SweepJob& job) {
   const config::Experiment& e = job.experiment;
   const RunSpec expected{std::string(sim::EnvName(e.env.kind)),
                          e.level,
-                         e.method.name,
+                         std::string(config::MethodName(e.method.kind)),
                          e.method.ablation,
                          e.stress.name,
                          e.seed};

@@ -1,6 +1,7 @@
 // the embedded tables: every file loads and validates, and the values are the documented ones
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,7 +57,7 @@ TEST(ConfigTables, EveryEmbeddedConfigLoadsAndValidates) {
     EXPECT_EQ(LoadStress(stress).name, stress);
   }
   for (const std::string& method : MethodNames()) {
-    EXPECT_EQ(LoadMethod(method).name, method);
+    EXPECT_EQ(MethodName(LoadMethod(method).kind), method);
   }
   for (const std::string& ablation : AblationNames()) {
     EXPECT_EQ(LoadMethod("dcada", ablation).ablation, ablation);
@@ -65,6 +66,19 @@ TEST(ConfigTables, EveryEmbeddedConfigLoadsAndValidates) {
        {"configs/experiments/default.pbtxt", "configs/experiments/custom_team.pbtxt"}) {
     EXPECT_NO_THROW(LoadExperimentText(*EmbeddedFile(name), name)) << name;
   }
+}
+
+TEST(ConfigTables, MethodNamesParseOnceIntoTheEnum) {
+  for (const std::string& name : MethodNames()) {
+    const std::optional<Method> m = ParseMethod(name);
+    ASSERT_TRUE(m.has_value()) << name;
+    EXPECT_EQ(MethodName(*m), name);
+  }
+  EXPECT_EQ(ParseMethod("dcada"), Method::kDcada);
+  EXPECT_EQ(ParseMethod("local_ft"), Method::kLocalFt);
+  EXPECT_EQ(ParseMethod("gradient_descent"), std::nullopt);
+  EXPECT_EQ(ParseMethod("DCADA"), std::nullopt);
+  EXPECT_EQ(LoadMethod("random_perturb").kind, Method::kRandomPerturb);
 }
 
 TEST(ConfigTables, EnvParamsAreTheChosenValues) {
@@ -177,7 +191,7 @@ TEST(ConfigTables, StressConditions) {
 
 TEST(ConfigTables, MethodsAreSpecSection5) {
   MethodParams dcada;
-  dcada.name = "dcada";
+  dcada.kind = Method::kDcada;
   dcada.ablation = "none";
   dcada.update_interval = 3;
   dcada.candidates = 8;
@@ -190,20 +204,20 @@ TEST(ConfigTables, MethodsAreSpecSection5) {
   EXPECT_EQ(LoadMethod("dcada"), dcada);
 
   MethodParams perturb;
-  perturb.name = "random_perturb";
+  perturb.kind = Method::kRandomPerturb;
   perturb.ablation = "none";
   perturb.update_interval = 3;
   perturb.sigma = 0.05;
   EXPECT_EQ(LoadMethod("random_perturb"), perturb);
 
   MethodParams norm;
-  norm.name = "obs_norm";
+  norm.kind = Method::kObsNorm;
   norm.ablation = "none";
   norm.normalize_obs = true;
   EXPECT_EQ(LoadMethod("obs_norm"), norm);
 
   MethodParams ft;
-  ft.name = "local_ft";
+  ft.kind = Method::kLocalFt;
   ft.ablation = "none";
   ft.update_interval = 1;
   ft.short_rollout_fraction = 0.25;
@@ -216,7 +230,7 @@ TEST(ConfigTables, MethodsAreSpecSection5) {
   EXPECT_EQ(LoadMethod("local_ft"), ft);
 
   MethodParams shared;
-  shared.name = "shared";
+  shared.kind = Method::kShared;
   shared.ablation = "none";
   EXPECT_EQ(LoadMethod("shared"), shared);
 }

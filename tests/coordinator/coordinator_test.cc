@@ -352,10 +352,11 @@ TEST(CoordinatorTest, ZeroBudgetEndsAtOnce) {
   EXPECT_EQ(sim.events[1].kind, protocol::EventKind::kRunEnd);
 }
 
-TEST(CoordinatorTest, RejectsUnknownMethodsAndBadParameters) {
-  CoordinatorConfig unknown = Config("shared", 10);
-  unknown.method.name = "gradient_descent";
-  EXPECT_THROW(Coordinator{unknown}, std::invalid_argument);
+// (an unknown method name cannot reach the coordinator: config parses it into config::Method)
+TEST(CoordinatorTest, RejectsBadParameters) {
+  CoordinatorConfig no_interval = Config("random_perturb", 10);
+  no_interval.method.update_interval = 0;
+  EXPECT_THROW(Coordinator{no_interval}, std::invalid_argument);
   CoordinatorConfig no_candidates = Config("dcada", 10);
   no_candidates.method.candidates = 0;
   EXPECT_THROW(Coordinator{no_candidates}, std::invalid_argument);

@@ -200,7 +200,7 @@ schema::StressProto StressMagnitudesToProto(const sim::StressParams& stress) {
 
 MethodParams MethodFromProto(const schema::MethodConfig& proto) {
   MethodParams params;
-  params.name = proto.name();
+  params.kind = CheckedMethod(proto.name());
   params.ablation = proto.ablation();
   const pb::Reflection* refl = proto.GetReflection();
   for (const MethodField& f : MethodFields()) {
@@ -223,10 +223,10 @@ MethodParams MethodFromProto(const schema::MethodConfig& proto) {
 
 schema::MethodConfig MethodToProto(const MethodParams& params) {
   schema::MethodConfig proto;
-  proto.set_name(params.name);
+  proto.set_name(std::string(MethodName(params.kind)));
   proto.set_ablation(params.ablation);
   const pb::Reflection* refl = proto.GetReflection();
-  const auto& used = UsedFields(params.name);
+  const auto& used = UsedFields(params.kind);
   for (const MethodField& f : MethodFields()) {
     if (std::find(used.begin(), used.end(), f.name) == used.end()) continue;
     const pb::FieldDescriptor* fd = proto.GetDescriptor()->FindFieldByName(std::string(f.name));

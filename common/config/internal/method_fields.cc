@@ -1,6 +1,7 @@
 #include "common/config/internal/method_fields.h"
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 namespace dcada::config::internal {
@@ -58,27 +59,34 @@ const std::vector<MethodField>& MethodFields() {
 }
 
 const std::vector<std::string>& KnownMethods() {
-  static const std::vector<std::string> names = {"dcada", "random_perturb", "obs_norm", "local_ft",
-                                                 "shared"};
+  static const std::vector<std::string> names(kMethodNames.begin(), kMethodNames.end());
   return names;
 }
 
-const std::vector<std::string_view>& UsedFields(std::string_view method) {
+const std::vector<std::string_view>& UsedFields(Method method) {
   // what each method's code reads (SPEC §5 table)
-  static const std::map<std::string, std::vector<std::string_view>, std::less<>> used = {
-      {"dcada",
+  static const std::map<Method, std::vector<std::string_view>> used = {
+      {Method::kDcada,
        {"update_interval", "candidates", "sigma", "alpha", "short_rollout_fraction",
         "accept_margin", "crn", "always_accept", "eval_seeds"}},
-      {"random_perturb", {"update_interval", "sigma", "crn"}},
-      {"obs_norm", {"normalize_obs"}},
-      {"local_ft",
+      {Method::kRandomPerturb, {"update_interval", "sigma", "crn"}},
+      {Method::kObsNorm, {"normalize_obs"}},
+      {Method::kLocalFt,
        {"update_interval", "short_rollout_fraction", "crn", "normalize_obs", "learning_rate",
         "gamma", "entropy_coef", "grad_clip", "grad_steps_per_episode"}},
-      {"shared", {}},
+      {Method::kShared, {}},
   };
   const auto it = used.find(method);
-  if (it == used.end()) throw std::logic_error("config: unknown method " + std::string(method));
+  if (it == used.end()) {
+    throw std::logic_error("config: unknown method " + std::to_string(static_cast<int>(method)));
+  }
   return it->second;
+}
+
+Method CheckedMethod(std::string_view name) {
+  const std::optional<Method> m = ParseMethod(name);
+  if (!m) throw std::logic_error("config: unknown method " + std::string(name));
+  return *m;
 }
 
 }  // namespace dcada::config::internal

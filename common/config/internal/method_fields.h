@@ -26,10 +26,13 @@ struct MethodField {
 // every hyperparameter field, in the order of methods.proto
 const std::vector<MethodField>& MethodFields();
 
-// the methods the code implements, in the order of SPEC §5
+// the names of the methods the code implements (config::Method), in the order of SPEC §5
 const std::vector<std::string>& KnownMethods();
 
 // the fields a method uses (all of them must be set in its table entry, no others)
-const std::vector<std::string_view>& UsedFields(std::string_view method);
+const std::vector<std::string_view>& UsedFields(Method method);
+
+// the method of a name already checked against KnownMethods() (std::logic_error otherwise)
+Method CheckedMethod(std::string_view name);
 
 }  // namespace dcada::config::internal

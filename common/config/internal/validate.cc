@@ -141,7 +141,7 @@ void ValidateStress(const Checker& stress, Presence presence) {
 }
 
 void ValidateMethodFields(const Checker& method, const std::string& name, bool complete) {
-  const auto& used = UsedFields(name);
+  const auto& used = UsedFields(CheckedMethod(name));
   const auto uses = [&](std::string_view f) {
     return std::find(used.begin(), used.end(), f) != used.end();
   };

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config/method_params.h"
 #include "common/sweep/report.h"
 #include "common/sweep/run_record.h"
 
@@ -17,7 +18,8 @@ namespace dcada::sweep::internal {
 inline constexpr const char* kTargetLevel = "H3";  // the level of the targeted suites (SPEC §7)
 inline constexpr const char* kNone = "none";
 inline constexpr const char* kClean = "clean";
-inline constexpr const char* kProposed = "dcada";
+// the proposed method, contrasted with the others
+inline const std::string kProposed{config::MethodName(config::Method::kDcada)};
 
 // runs of one (env, level, method, ablation, stress), ordered by seed
 struct Key {
