@@ -1,6 +1,8 @@
 #pragma once
+// The commands of the dcada tool that other code and tests call directly: each is a function
+// RunX(options, out) over a plain options struct. Flag registration is in subcommand.h (the only
+// users of CLI11 are the command files and the main).
 
-#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -13,7 +15,7 @@
 
 namespace dcada::cli {
 
-/// Flags shared by the commands that build an experiment (--config, --env, --level, ...).
+/// The flags of the commands that build an experiment (--config, --env, --level, ...).
 struct ExperimentFlags {
   std::string config_file;
   std::string env;
@@ -25,50 +27,6 @@ struct ExperimentFlags {
   config::Overrides ToOverrides() const;
 };
 
-/// Adds --config, --env, --level and --stress (and --seed when with_seed) to a subcommand.
-void AddExperimentFlags(CLI::App* cmd, ExperimentFlags* flags, bool with_seed);
-
-struct DescribeOptions {
-  ExperimentFlags experiment;
-};
-/// `dcada describe`: the observation layout and the team's sensor suites as JSON.
-int RunDescribe(const DescribeOptions& opts, std::ostream& out);
-
-struct RolloutOptions {
-  ExperimentFlags experiment;
-  std::string checkpoint;  ///< overrides the experiment's checkpoint
-  bool random_policy = false;
-  bool zero_action = false;
-  int episodes = 10;
-  std::string format = "jsonl";  ///< jsonl or table
-  std::string out_file;          ///< also write the JSON lines here (atomically)
-};
-/// `dcada rollout`: runs the frozen policy; one JSON line per episode and a summary line.
-int RunRollout(const RolloutOptions& opts, std::ostream& out);
-
-struct PretrainOptions {
-  std::string env;
-  std::string level = "H0";
-  std::int64_t steps = 20'000'000;
-  std::uint64_t seed = 0;
-  std::string out;
-  std::string curve;  ///< default: <out>.curve.csv
-  int num_envs = 16;
-  int n_steps = 32;
-  float learning_rate = 3e-4F;
-  double entropy_coef = 0.01;
-  int threads = 2;
-  int eval_episodes = 100;
-  std::uint64_t eval_seed = 1000;
-  std::int64_t eval_every = 500'000;  ///< steps between validations (model selection)
-  int validation_episodes = 16;
-  std::uint64_t validation_seed = 2000;
-  double progress_seconds = 10.0;
-  std::string command_line;  ///< recorded in the checkpoint's provenance
-};
-/// `dcada pretrain`: A2C under H0, a checkpoint with provenance and a training curve.
-int RunPretrain(const PretrainOptions& opts, std::ostream& out);
-
 struct RunOptions {
   ExperimentFlags experiment;
   std::string method;                   ///< overrides the experiment's method
@@ -78,6 +36,8 @@ struct RunOptions {
   std::string out;                      ///< result directory
   double progress_seconds = 10.0;       ///< seconds between progress lines on stderr (0: none)
   std::string command_line;             ///< recorded in metadata.json
+  /// the experiment overrides of these flags (those left empty keep the config's values)
+  config::Overrides ToOverrides() const;
 };
 /// `dcada run`: one budgeted experiment in this process; writes DIR/metadata.json,
 /// DIR/episodes.jsonl and DIR/summary.json (last) and prints the summary as one JSON line.
@@ -105,8 +65,6 @@ struct LaunchOptions {
 int RunLaunch(const LaunchOptions& opts, std::ostream& out);
 /// The experiment overrides of the launch flags (those left empty keep the config's values).
 config::Overrides LaunchOverrides(const LaunchOptions& opts);
-/// Adds the flags of `dcada launch` (those of `dcada run` and the distributed ones).
-void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts);
 
 struct SweepOptions {
   std::string plan;                     ///< plan file (configs/sweeps/*.pbtxt)
@@ -143,23 +101,5 @@ struct WireOptions {
 /// RUN_DIR/wire.json and RUN_DIR/wire.md beside the run's own counts (docs/WIRE.md); prints the
 /// team channel's line as JSON.
 int RunWire(const WireOptions& opts, std::ostream& out);
-
-struct QosSweepOptions {
-  LaunchOptions launch;  ///< the base run: --base (its config), --method, --budget, --bin-dir
-  std::string profiles;  ///< "a,b,c": variants of the variants file; empty: all of them
-  std::string variants;  ///< default configs/transport/qos_sweep.pbtxt
-  std::string out;       ///< DIR/runs/<variant>/, DIR/qos_sweep.{csv,md,jsonl,json,png}
-  bool keep_pcap = false;
-  bool plots = true;
-  std::string python;
-  std::string command_line;
-};
-/// `dcada qos-sweep`: the same experiment launched once per transport variant (with a capture
-/// unless --no-capture), one row per variant in DIR/qos_sweep.csv / .md / .jsonl and a figure
-/// (docs/WIRE.md). A variant whose run directory already holds this experiment's results is
-/// not run again. Returns 0 when every variant finished, 1 when one failed (the others still
-/// run), 128 + the signal when interrupted.
-int RunQosSweep(const QosSweepOptions& opts, std::ostream& out);
-void AddQosSweepFlags(CLI::App* cmd, QosSweepOptions* opts);
 
 }  // namespace dcada::cli

@@ -1,10 +1,19 @@
+// `dcada describe`: the observation layout and the team's sensor suites as JSON
+#include <CLI/CLI.hpp>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "common/cli/commands.h"
+#include "common/cli/subcommand.h"
 #include "common/sim/params.h"
 
 namespace dcada::cli {
+namespace {
+
+struct DescribeOptions {
+  ExperimentFlags experiment;
+};
 
 int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
   const config::Experiment exp =
@@ -48,6 +57,16 @@ int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
                         {"delay_steps", exp.stress.delay_steps}};
   out << j.dump(2) << "\n";
   return 0;
+}
+
+}  // namespace
+
+Subcommand RegisterDescribe(CLI::App& app) {
+  auto opts = std::make_shared<DescribeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "describe", "print the observation layout and each robot's sensor suite as JSON");
+  AddExperimentFlags(*cmd, &opts->experiment, /*with_seed=*/false);
+  return Bind(cmd, opts, &RunDescribe);
 }
 
 }  // namespace dcada::cli

@@ -1,16 +1,33 @@
+// the flags shared by the commands that build an experiment, registered once
+#include <CLI/CLI.hpp>
+
 #include "common/cli/commands.h"
+#include "common/cli/subcommand.h"
 
 namespace dcada::cli {
 
-void AddExperimentFlags(CLI::App* cmd, ExperimentFlags* flags, bool with_seed) {
-  cmd->add_option("--config", flags->config_file,
-                  "experiment config (protobuf text, see configs/experiments/); flags override it")
+void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
+                        const std::string& config_flag) {
+  cmd.add_option(config_flag, flags->config_file,
+                 "experiment config (protobuf text, see configs/experiments/); flags override it")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--env", flags->env, "environment: warehouse, search_rescue or mapping");
-  cmd->add_option("--level", flags->level, "heterogeneity level: H0, H1, H2 or H3");
-  cmd->add_option("--stress", flags->stress,
-                  "observation stress: clean, noise, dropout, delay or combined");
-  if (with_seed) cmd->add_option("--seed", flags->seed, "run seed (episode seeds derive from it)");
+  cmd.add_option("--env", flags->env, "environment: warehouse, search_rescue or mapping");
+  cmd.add_option("--level", flags->level, "heterogeneity level: H0, H1, H2 or H3");
+  cmd.add_option("--stress", flags->stress,
+                 "observation stress: clean, noise, dropout, delay or combined");
+  if (with_seed) cmd.add_option("--seed", flags->seed, "run seed (episode seeds derive from it)");
+}
+
+void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag) {
+  AddExperimentFlags(cmd, &run->experiment, /*with_seed=*/true, config_flag);
+  cmd.add_option("--method", run->method,
+                 "method: dcada, shared, obs_norm, random_perturb or local_ft");
+  cmd.add_option("--ablation", run->ablation,
+                 "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
+  cmd.add_option("--budget", run->budget, "joint environment steps of the run");
+  cmd.add_option("--checkpoint", run->checkpoint,
+                 "policy checkpoint that every robot loads (default: the shipped checkpoint of "
+                 "the environment, or the policy initialised from --seed when there is none)");
 }
 
 std::optional<std::filesystem::path> ExperimentFlags::ConfigPath() const {
@@ -24,6 +41,15 @@ config::Overrides ExperimentFlags::ToOverrides() const {
   if (!level.empty()) o.level = level;
   if (!stress.empty()) o.stress = stress;
   if (seed) o.seed = *seed;
+  return o;
+}
+
+config::Overrides RunOptions::ToOverrides() const {
+  config::Overrides o = experiment.ToOverrides();
+  if (!method.empty()) o.method = method;
+  if (!ablation.empty()) o.ablation = ablation;
+  if (budget) o.budget = *budget;
+  if (!checkpoint.empty()) o.checkpoint = checkpoint;
   return o;
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -15,6 +16,7 @@
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/launch/domain.h"
 #include "common/launch/stop_signals.h"
@@ -168,11 +170,7 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
 }  // namespace
 
 config::Overrides LaunchOverrides(const LaunchOptions& opts) {
-  config::Overrides o = opts.run.experiment.ToOverrides();
-  if (!opts.run.method.empty()) o.method = opts.run.method;
-  if (!opts.run.ablation.empty()) o.ablation = opts.run.ablation;
-  if (opts.run.budget) o.budget = *opts.run.budget;
-  if (!opts.run.checkpoint.empty()) o.checkpoint = opts.run.checkpoint;
+  config::Overrides o = opts.run.ToOverrides();
   if (!opts.transport.empty()) o.transport = opts.transport;
   if (!opts.world_qos.empty()) o.world_qos = opts.world_qos;
   if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
@@ -181,15 +179,13 @@ config::Overrides LaunchOverrides(const LaunchOptions& opts) {
   return o;
 }
 
-void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts) {
-  AddExperimentFlags(cmd, &opts->run.experiment, /*with_seed=*/true);
-  cmd->add_option("--method", opts->run.method,
-                  "method: dcada, shared, obs_norm, random_perturb or local_ft");
-  cmd->add_option("--ablation", opts->run.ablation,
-                  "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
-  cmd->add_option("--budget", opts->run.budget, "joint environment steps of the run");
-  cmd->add_option("--checkpoint", opts->run.checkpoint,
-                  "policy checkpoint that every robot loads (default: the experiment's)");
+Subcommand RegisterLaunch(CLI::App& app) {
+  auto opts = std::make_shared<LaunchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "launch",
+      "the distributed run: simulator, four robot agents and coordinator as processes over "
+      "Cyclone DDS; writes the same results as run plus processes.json");
+  AddRunFlags(*cmd, &opts->run);
   cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/)")->required();
   const auto join = [](const std::vector<std::string>& names) {
     std::string text;
@@ -223,6 +219,7 @@ void AddLaunchFlags(CLI::App* cmd, LaunchOptions* opts) {
       "Exit status 0 when every process exited with status 0 and summary.json was written; 1 "
       "when a process failed (all are stopped; the message names it); 128 + the signal on "
       "Ctrl-C or SIGTERM; 2 on a usage or config error. See docs/DISTRIBUTED.md.");
+  return Bind(cmd, opts, &RunLaunch);
 }
 
 int RunLaunch(const LaunchOptions& opts, std::ostream& out) {

@@ -1,21 +1,46 @@
+// `dcada pretrain`: A2C under H0, a checkpoint with provenance and a training curve
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdlib>
-#include <optional>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
-#include "common/cli/commands.h"
+#include "common/cli/plot_script.h"
+#include "common/cli/subcommand.h"
 #include "common/config/checkpoint.h"
 #include "common/config/tables.h"
 #include "common/core/atomic_file.h"
 #include "common/eval/controller.h"
 #include "common/eval/summary.h"
 #include "common/train/a2c_trainer.h"
+#include "common/train/model_selection.h"
 
 namespace dcada::cli {
 namespace {
+
+struct PretrainOptions {
+  std::string env;
+  std::string level = "H0";
+  std::int64_t steps = 20'000'000;
+  std::uint64_t seed = 0;
+  std::string out;
+  std::string curve;  // default: <out>.curve.csv
+  int num_envs = 16;
+  int n_steps = 32;
+  float learning_rate = 3e-4F;
+  double entropy_coef = 0.01;
+  int threads = 2;
+  int eval_episodes = 100;
+  std::uint64_t eval_seed = 1000;
+  std::int64_t eval_every = 500'000;  // steps between validations (model selection)
+  int validation_episodes = 16;
+  std::uint64_t validation_seed = 2000;
+  double progress_seconds = 10.0;
+  std::string command_line;  // recorded in the checkpoint's provenance
+};
 
 std::string Duration(double seconds) {
   const auto s = static_cast<long>(seconds);
@@ -47,8 +72,7 @@ std::filesystem::path WithSuffix(const std::filesystem::path& p, const std::stri
   return out;
 }
 
-}  // namespace
-
+// A2C under H0, a checkpoint with provenance and a training curve
 int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
   sim::EnvKind env = sim::EnvKind::kMapping;
   if (!sim::ParseEnvName(opts.env, &env)) {
@@ -73,45 +97,25 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   double last_report = 0.0;
-  // model selection: every eval_every steps the deterministic policy plays validation episodes
-  // (seed validation_seed, disjoint from the final evaluation's); the best by mean progress
-  // (then reward) is the one saved
-  std::optional<nn::Policy> best;
-  eval::EpisodeSummary best_val;
-  std::int64_t best_steps = 0;
-  std::int64_t next_eval = opts.eval_every;
-  std::int64_t last_steps = 0;
-  std::int64_t validated_at = -1;
-  auto validate = [&](std::int64_t steps) {
-    if (steps == validated_at) return;
-    validated_at = steps;
-    const nn::Policy candidate = trainer.policy();
-    eval::PolicyController ctl(candidate);
-    const eval::EpisodeSummary v = eval::Summarize(
-        eval::RunEpisodes(world, ctl, opts.validation_seed, opts.validation_episodes));
-    const bool better =
-        !best || v.progress.mean > best_val.progress.mean ||
-        (v.progress.mean == best_val.progress.mean && v.reward.mean > best_val.reward.mean);
+  double train_seconds = 0.0;
+  // model selection (common/train): the best validated deterministic policy is the one saved
+  train::SelectionConfig selection;
+  selection.steps = opts.steps;
+  selection.eval_every = opts.eval_every;
+  selection.validation_episodes = opts.validation_episodes;
+  selection.validation_seed = opts.validation_seed;
+  const auto on_validation = [](std::int64_t steps, const eval::EpisodeSummary& v, bool is_best) {
     spdlog::info(
         "pretrain: validation at {} steps: reward {:.1f}, success {:.2f}, progress "
         "{:.3f}{}",
-        steps, v.reward.mean, v.success_rate, v.progress.mean, better ? " (best)" : "");
-    if (better) {
-      best = candidate;
-      best_val = v;
-      best_steps = steps;
-    }
+        steps, v.reward.mean, v.success_rate, v.progress.mean, is_best ? " (best)" : "");
   };
   spdlog::info("pretrain: {} under {}, {} joint steps, seed {}, {} envs x {} steps per update",
                sim::EnvName(env), opts.level, opts.steps, opts.seed, cfg.num_envs, cfg.n_steps);
-  trainer.Train(opts.steps, [&](const train::UpdateStats& s) {
+  const auto on_update = [&](const train::UpdateStats& s) {
     const double wall = elapsed();
+    train_seconds = wall;
     curve += CurveRow(s, wall);
-    last_steps = s.env_steps;
-    if (opts.eval_every > 0 && s.env_steps >= next_eval) {
-      next_eval += opts.eval_every;
-      validate(s.env_steps);
-    }
     if (wall - last_report >= opts.progress_seconds || s.env_steps >= opts.steps) {
       last_report = wall;
       const double rate = static_cast<double>(s.env_steps) / wall;
@@ -124,24 +128,24 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
           Duration(eta), s.episodes, s.recent_return, s.recent_success, s.recent_progress);
       core::WriteFileAtomic(curve_path, curve);
     }
-  });
+  };
+  const train::SelectedPolicy best =
+      train::TrainWithModelSelection(&trainer, world, selection, on_update, on_validation);
   core::WriteFileAtomic(curve_path, curve);
-  const double train_seconds = elapsed();
 
-  validate(last_steps);
   // final H0 metrics of the selected deterministic policy on seeds the training never used
-  const nn::Policy policy = *best;
+  const nn::Policy& policy = best.policy;
   eval::PolicyController controller(policy);
   const eval::EpisodeSummary sum =
       eval::Summarize(eval::RunEpisodes(world, controller, opts.eval_seed, opts.eval_episodes));
   config::CheckpointMeta meta =
       config::MakeMeta(env, opts.command_line, opts.seed, static_cast<std::uint64_t>(opts.steps));
   meta.metrics = {{"train_seconds", train_seconds},
-                  {"selected_at_steps", static_cast<double>(best_steps)},
+                  {"selected_at_steps", static_cast<double>(best.steps)},
                   {"validation_seed", static_cast<double>(opts.validation_seed)},
                   {"validation_episodes", opts.validation_episodes},
-                  {"validation_mean_progress", best_val.progress.mean},
-                  {"validation_mean_reward", best_val.reward.mean},
+                  {"validation_mean_progress", best.validation.progress.mean},
+                  {"validation_mean_reward", best.validation.reward.mean},
                   {"eval_episodes", sum.episodes},
                   {"eval_seed", static_cast<double>(opts.eval_seed)},
                   {"eval_mean_reward", sum.reward.mean},
@@ -156,23 +160,68 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
 
   // the curve as a picture, when python3 with matplotlib is there
   const std::filesystem::path png = WithSuffix(curve_path, ".png");
-  // Debian's interpreter has python3-matplotlib; another python3 on PATH may not
-  std::string plot =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 '" : "python3 '";
-  plot.append(DCADA_SOURCE_DIR).append("/deploy/plots/training_curve.py' '");
-  plot.append(curve_path.string())
-      .append("' '")
-      .append(png.string())
-      .append("' 'A2C pretraining: ");
-  plot.append(std::string(sim::EnvName(env))).append(" ").append(opts.level).append("'");
-  if (std::system(plot.c_str()) != 0) spdlog::info("no plot written (python3-matplotlib missing?)");
+  RunPlotScript("pretrain", "training_curve.py",
+                {curve_path.string(), png.string(),
+                 "A2C pretraining: " + std::string(sim::EnvName(env)) + " " + opts.level},
+                "");
 
-  out << "{\"checkpoint\":\"" << opts.out << "\",\"curve\":\"" << curve_path.string()
-      << "\",\"train_seconds\":" << train_seconds << ",\"eval_episodes\":" << sum.episodes
-      << ",\"eval_mean_reward\":" << sum.reward.mean
-      << ",\"eval_success_rate\":" << sum.success_rate
-      << ",\"eval_mean_progress\":" << sum.progress.mean << "}\n";
+  nlohmann::ordered_json line;
+  line["checkpoint"] = opts.out;
+  line["curve"] = curve_path.string();
+  line["train_seconds"] = train_seconds;
+  line["eval_episodes"] = sum.episodes;
+  line["eval_mean_reward"] = sum.reward.mean;
+  line["eval_success_rate"] = sum.success_rate;
+  line["eval_mean_progress"] = sum.progress.mean;
+  out << line.dump() << "\n";
   return 0;
+}
+
+}  // namespace
+
+Subcommand RegisterPretrain(CLI::App& app) {
+  auto opts = std::make_shared<PretrainOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "pretrain", "A2C pretraining of the shared policy under H0; writes a checkpoint");
+  cmd->add_option("--env", opts->env, "warehouse, search_rescue or mapping")->required();
+  cmd->add_option("--out", opts->out, "checkpoint file to write")->required();
+  cmd->add_option("--steps", opts->steps, "joint environment steps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "training seed")->capture_default_str();
+  cmd->add_option("--level", opts->level, "sensor level to train under")->capture_default_str();
+  cmd->add_option("--curve", opts->curve, "training-curve CSV (default: <out>.curve.csv)");
+  cmd->add_option("--envs", opts->num_envs, "parallel episodes")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd->add_option("--n-steps", opts->n_steps, "steps per env between updates")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--lr", opts->learning_rate, "policy learning rate (Adam)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--entropy-coef", opts->entropy_coef, "entropy regularisation")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--threads", opts->threads, "worker threads (results do not depend on it)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--eval-episodes", opts->eval_episodes, "episodes of the final evaluation")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--eval-seed", opts->eval_seed, "run seed of the final evaluation")
+      ->capture_default_str();
+  cmd->add_option("--eval-every", opts->eval_every,
+                  "steps between validations of the deterministic policy; the best is saved")
+      ->capture_default_str();
+  cmd->add_option("--validation-episodes", opts->validation_episodes, "episodes per validation")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--validation-seed", opts->validation_seed, "run seed of the validation episodes")
+      ->capture_default_str();
+  cmd->add_option("--progress-seconds", opts->progress_seconds, "seconds between progress lines")
+      ->capture_default_str();
+  return Bind(cmd, opts, &RunPretrain);
 }
 
 }  // namespace dcada::cli

@@ -1,8 +1,10 @@
 // `dcada qos-sweep`: one experiment under several transport variants, side by side
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "common/cli/commands.h"
 #include "common/cli/plot_script.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/config/config_error.h"
 #include "common/core/atomic_file.h"
 #include "common/sim/params.h"
@@ -26,6 +29,17 @@ using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kDefaultVariants = "configs/transport/qos_sweep.pbtxt";
+
+struct QosSweepOptions {
+  LaunchOptions launch;  // the base run: --base (its config), --method, --budget, --bin-dir
+  std::string profiles;  // "a,b,c": variants of the variants file; empty: all of them
+  std::string variants;  // default configs/transport/qos_sweep.pbtxt
+  std::string out;       // DIR/runs/<variant>/, DIR/qos_sweep.{csv,md,jsonl,json,png}
+  bool keep_pcap = false;
+  bool plots = true;
+  std::string python;
+  std::string command_line;
+};
 
 fs::path VariantsFile(const QosSweepOptions& opts) {
   if (!opts.variants.empty()) return opts.variants;
@@ -79,54 +93,11 @@ void WriteTables(const fs::path& dir, const std::vector<sweep::QosRow>& rows, co
   core::WriteFileAtomic(dir / "qos_sweep.json", meta.dump(2) + "\n");
 }
 
-}  // namespace
-
-void AddQosSweepFlags(CLI::App* cmd, QosSweepOptions* opts) {
-  LaunchOptions& l = opts->launch;
-  l.capture = true;  // the wire bytes are half of the table
-  cmd->add_option("--base", l.run.experiment.config_file,
-                  "the experiment every variant runs (protobuf text; default: the embedded "
-                  "default experiment); the flags below override it")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--env", l.run.experiment.env,
-                  "environment: warehouse, search_rescue or mapping");
-  cmd->add_option("--level", l.run.experiment.level, "heterogeneity level: H0, H1, H2 or H3");
-  cmd->add_option("--stress", l.run.experiment.stress,
-                  "observation stress: clean, noise, dropout, delay or combined");
-  cmd->add_option("--seed", l.run.experiment.seed, "run seed");
-  cmd->add_option("--method", l.run.method,
-                  "method: dcada, shared, obs_norm, random_perturb or local_ft");
-  cmd->add_option("--budget", l.run.budget,
-                  "joint environment steps per run (default: the variants file's budget)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--profiles", opts->profiles,
-                  "comma-separated variants of the variants file, run in this order (default: "
-                  "all of them)");
-  cmd->add_option(
-         "--variants", opts->variants,
-         std::string("variants file (dcada.schema.QosSweepPlan; default ") + kDefaultVariants + ")")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--out", opts->out, "sweep directory: runs/<variant>/ and the qos_sweep tables")
-      ->required();
-  cmd->add_flag("!--no-capture", l.capture,
-                "run without a capture (no root or CAP_NET_RAW): no wire bytes in the table");
-  cmd->add_flag("--keep-pcap", opts->keep_pcap,
-                "keep each run's capture.pcap (default: removed once wire.json is written)");
-  cmd->add_option("--timeout", l.timeout_s,
-                  "stop a variant's run after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--bin-dir", l.bin_dir, "directory of the DDS executables (as for launch)")
-      ->check(CLI::ExistingDirectory);
-  cmd->add_flag("!--no-plots", opts->plots, "write the tables only");
-  cmd->add_option("--python", opts->python,
-                  "python3 with matplotlib for the figure (default: /usr/bin/python3)");
-  cmd->footer(
-      "Each variant (configs/transport/qos_sweep.pbtxt) sets some of the transport fields: the "
-      "Cyclone DDS profile (loopback, lossy_1/5/20), the QoS profile per channel and the "
-      "action timeout. Re-running resumes: a variant with this experiment's results is kept. "
-      "See docs/WIRE.md.");
-}
-
+// the same experiment launched once per transport variant (with a capture unless
+// --no-capture), one row per variant in DIR/qos_sweep.csv / .md / .jsonl and a figure
+// (docs/WIRE.md). A variant whose run directory already holds this experiment's results is not
+// run again. Returns 0 when every variant finished, 1 when one failed (the others still run),
+// 128 + the signal when interrupted.
 int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
   if (opts.out.empty()) throw std::invalid_argument("--out: a sweep directory is required");
   const fs::path variants_file = VariantsFile(opts);
@@ -245,6 +216,53 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
                rows.size(), failed, (dir / "qos_sweep.md").string());
   if (interrupted) return interrupted;
   return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+Subcommand RegisterQosSweep(CLI::App& app) {
+  auto opts = std::make_shared<QosSweepOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "qos-sweep",
+      "launch the same experiment under several transport variants (reliable vs best effort, "
+      "keep-last depth, packet loss) and tabulate steps/s, step RTT, wire bytes, retransmits, "
+      "fallbacks and the task metrics");
+  LaunchOptions& l = opts->launch;
+  l.capture = true;  // the wire bytes are half of the table
+  AddRunFlags(*cmd, &l.run, "--base");
+  cmd->get_option("--base")->description(
+      "the experiment every variant runs (protobuf text; default: the embedded default "
+      "experiment); the flags below override it");
+  cmd->get_option("--budget")
+      ->description("joint environment steps per run (default: the variants file's budget)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--profiles", opts->profiles,
+                  "comma-separated variants of the variants file, run in this order (default: "
+                  "all of them)");
+  cmd->add_option(
+         "--variants", opts->variants,
+         std::string("variants file (dcada.schema.QosSweepPlan; default ") + kDefaultVariants + ")")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opts->out, "sweep directory: runs/<variant>/ and the qos_sweep tables")
+      ->required();
+  cmd->add_flag("!--no-capture", l.capture,
+                "run without a capture (no root or CAP_NET_RAW): no wire bytes in the table");
+  cmd->add_flag("--keep-pcap", opts->keep_pcap,
+                "keep each run's capture.pcap (default: removed once wire.json is written)");
+  cmd->add_option("--timeout", l.timeout_s,
+                  "stop a variant's run after this many seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--bin-dir", l.bin_dir, "directory of the DDS executables (as for launch)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_flag("!--no-plots", opts->plots, "write the tables only");
+  cmd->add_option("--python", opts->python,
+                  "python3 with matplotlib for the figure (default: /usr/bin/python3)");
+  cmd->footer(
+      "Each variant (configs/transport/qos_sweep.pbtxt) sets some of the transport fields: the "
+      "Cyclone DDS profile (loopback, lossy_1/5/20), the QoS profile per channel and the "
+      "action timeout. Re-running resumes: a variant with this experiment's results is kept. "
+      "See docs/WIRE.md.");
+  return Bind(cmd, opts, &RunQosSweep);
 }
 
 }  // namespace dcada::cli

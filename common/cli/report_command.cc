@@ -1,6 +1,8 @@
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
@@ -10,6 +12,7 @@
 #include "common/cli/commands.h"
 #include "common/cli/plot_script.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/config/tables.h"
 #include "common/core/atomic_file.h"
 #include "common/sweep/report.h"
@@ -146,6 +149,22 @@ int RunReport(const ReportOptions& opts, std::ostream& out) {
   line["figures"] = figure_names;
   out << line.dump() << "\n";
   return 0;
+}
+
+Subcommand RegisterReport(CLI::App& app) {
+  auto opts = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "tables (report.md and CSV) and figures (PNG) from every summary.json under the sweep "
+      "directories");
+  cmd->add_option("dirs", opts->dirs, "sweep directories (several are merged)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", opts->out, "report directory (default: <first DIR>/report)");
+  cmd->add_flag("!--no-plots", opts->plots, "write the tables only");
+  cmd->add_option("--python", opts->python,
+                  "python3 with matplotlib for the figures (default: /usr/bin/python3)");
+  return Bind(cmd, opts, &RunReport);
 }
 
 }  // namespace dcada::cli

@@ -1,13 +1,16 @@
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/core/rng.h"
 #include "common/eval/episode.h"
@@ -16,6 +19,16 @@
 
 namespace dcada::cli {
 namespace {
+
+struct RolloutOptions {
+  ExperimentFlags experiment;
+  std::string checkpoint;  // overrides the experiment's checkpoint
+  bool random_policy = false;
+  bool zero_action = false;
+  int episodes = 10;
+  std::string format = "jsonl";  // jsonl or table
+  std::string out_file;          // also write the JSON lines here (atomically)
+};
 
 nlohmann::ordered_json EpisodeJson(const eval::EpisodeRecord& r) {
   nlohmann::ordered_json j;
@@ -37,8 +50,7 @@ std::string Fixed(double v, int digits) {
   return o.str();
 }
 
-}  // namespace
-
+// runs the frozen policy; one JSON line per episode and a summary line
 int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   if (opts.episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
   if (opts.format != "jsonl" && opts.format != "table") {
@@ -114,6 +126,29 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
       << " ± " << Fixed(pg.std, 3) << ", " << Fixed(summary["steps_per_second"].get<double>(), 0)
       << " joint steps/s\n";
   return 0;
+}
+
+}  // namespace
+
+Subcommand RegisterRollout(CLI::App& app) {
+  auto opts = std::make_shared<RolloutOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "rollout", "run the frozen policy: one JSON line per episode and a summary line");
+  AddExperimentFlags(*cmd, &opts->experiment, /*with_seed=*/true);
+  cmd->add_option("--episodes", opts->episodes, "number of episodes")->check(CLI::PositiveNumber);
+  auto* ckpt = cmd->add_option(
+      "--checkpoint", opts->checkpoint,
+      "policy checkpoint (default: the shipped checkpoint of the environment if present)");
+  auto* rnd = cmd->add_flag("--random-policy", opts->random_policy,
+                            "use the policy initialised from --seed");
+  auto* zero = cmd->add_flag("--zero-action", opts->zero_action,
+                             "use a policy that always outputs the zero action");
+  ckpt->excludes(rnd)->excludes(zero);
+  rnd->excludes(zero);
+  cmd->add_option("--format", opts->format, "stdout format: jsonl or table")
+      ->check(CLI::IsMember({"jsonl", "table"}));
+  cmd->add_option("--out", opts->out_file, "also write the JSON lines to this file");
+  return Bind(cmd, opts, &RunRollout);
 }
 
 }  // namespace dcada::cli

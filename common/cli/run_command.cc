@@ -1,12 +1,16 @@
+// `dcada run`: one budgeted experiment in this process
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/runtime/results.h"
 #include "common/runtime/run_experiment.h"
 #include "common/sim/params.h"
@@ -15,12 +19,8 @@ namespace dcada::cli {
 
 int RunRun(const RunOptions& opts, std::ostream& out) {
   if (opts.out.empty()) throw std::invalid_argument("--out: a result directory is required");
-  config::Overrides overrides = opts.experiment.ToOverrides();
-  if (!opts.method.empty()) overrides.method = opts.method;
-  if (!opts.ablation.empty()) overrides.ablation = opts.ablation;
-  if (opts.budget) overrides.budget = *opts.budget;
-  if (!opts.checkpoint.empty()) overrides.checkpoint = opts.checkpoint;
-  const config::Experiment exp = config::LoadExperiment(opts.experiment.ConfigPath(), overrides);
+  const config::Experiment exp =
+      config::LoadExperiment(opts.experiment.ConfigPath(), opts.ToOverrides());
   const PolicySource source =
       ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.checkpoint.empty());
   spdlog::info("run: {} {} {} {} ({}) seed {} budget {} with {} -> {}", sim::EnvName(exp.env.kind),
@@ -49,6 +49,20 @@ int RunRun(const RunOptions& opts, std::ostream& out) {
                summary.episodes, summary.wall_seconds, summary.steps_per_second, opts.out);
   out << nlohmann::ordered_json::parse(runtime::SummaryJson(summary)).dump() << "\n";
   return 0;
+}
+
+Subcommand RegisterRun(CLI::App& app) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "one budgeted experiment in this process; writes summary.json, episodes.jsonl and "
+      "metadata.json");
+  AddRunFlags(*cmd, opts.get());
+  cmd->add_option("--out", opts->out, "result directory")->required();
+  cmd->add_option("--progress-seconds", opts->progress_seconds,
+                  "seconds between progress lines on stderr (0: none)")
+      ->capture_default_str();
+  return Bind(cmd, opts, &RunRun);
 }
 
 }  // namespace dcada::cli

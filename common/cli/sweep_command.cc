@@ -1,14 +1,17 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
 
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
+#include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/core/build_info.h"
 #include "common/launch/stop_signals.h"
@@ -155,6 +158,35 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
   line["out"] = opts.out;
   out << line.dump() << "\n";
   return result.stopped ? 130 : 0;
+}
+
+Subcommand RegisterSweep(CLI::App& app) {
+  auto opts = std::make_shared<SweepOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "run the experiments of a plan (configs/sweeps/*.pbtxt) into DIR/runs/...; re-running "
+      "resumes, skipping finished runs");
+  cmd->add_option("--plan", opts->plan, "sweep plan (protobuf text, dcada.schema.SweepPlan)")
+      ->required();
+  cmd->add_option("--jobs", opts->jobs,
+                  "runs at a time, one thread each (results do not depend on it)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--out", opts->out,
+                  "sweep directory: runs/<env>/<level>/<method>[-<ablation>]/<stress>/seed<N>/ "
+                  "and sweep.json")
+      ->required();
+  cmd->add_option("--shard", opts->shard,
+                  "K/N: only the runs whose index in the plan is K-1 mod N; shards 1/N..N/N "
+                  "together are the whole sweep");
+  cmd->add_option("--budget", opts->budget,
+                  "joint environment steps per run (overrides the plan's budget)")
+      ->check(CLI::PositiveNumber);
+  cmd->footer(
+      "A run is finished when its summary.json exists. Ctrl-C or SIGTERM stops between two "
+      "rollouts: finished runs stay, the interrupted ones are redone by the same command. "
+      "Exit status 0 when every run has finished, 130 when stopped.");
+  return Bind(cmd, opts, &RunSweep);
 }
 
 }  // namespace dcada::cli

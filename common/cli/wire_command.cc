@@ -1,9 +1,12 @@
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/wire/analysis.h"
 #include "common/wire/report.h"
@@ -29,6 +32,17 @@ int RunWire(const WireOptions& opts, std::ostream& out) {
   spdlog::info("wire: {} datagrams, {} UDP bytes; wrote {} and {}", result.datagrams,
                result.udp_bytes, (dir / "wire.json").string(), (dir / "wire.md").string());
   return 0;
+}
+
+Subcommand RegisterWire(CLI::App& app) {
+  auto opts = std::make_shared<WireOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "wire", "attribute a run's captured RTPS traffic to channels and kinds: wire.json, wire.md");
+  cmd->add_option("run_dir", opts->run_dir, "run directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--pcap", opts->pcap, "capture file (default: RUN_DIR/capture.pcap)");
+  return Bind(cmd, opts, &RunWire);
 }
 
 }  // namespace dcada::cli

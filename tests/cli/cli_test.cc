@@ -176,4 +176,31 @@ TEST(CliTest, HelpListsCommands) {
   EXPECT_NE(r.out.find("rollout"), std::string::npos);
 }
 
+TEST(CliTest, RunLaunchAndQosSweepShareTheRunFlags) {
+  // one registration of the run flags: the same options, with the same help, on all three
+  const auto line_of = [](const std::string& help, const std::string& flag) {
+    const std::size_t at = help.find("  " + flag + " ");
+    if (at == std::string::npos) return std::string();
+    return help.substr(at, help.find('\n', at) - at);
+  };
+  const Result run = Dcada("run --help");
+  const Result launch = Dcada("launch --help");
+  const Result qos = Dcada("qos-sweep --help");
+  ASSERT_EQ(run.status, 0);
+  ASSERT_EQ(launch.status, 0);
+  ASSERT_EQ(qos.status, 0);
+  for (const char* flag :
+       {"--env", "--level", "--stress", "--seed", "--method", "--ablation", "--checkpoint"}) {
+    const std::string expected = line_of(run.out, flag);
+    ASSERT_FALSE(expected.empty()) << flag;
+    EXPECT_EQ(line_of(launch.out, flag), expected) << flag;
+    EXPECT_EQ(line_of(qos.out, flag), expected) << flag;
+  }
+  EXPECT_FALSE(line_of(qos.out, "--base").empty());  // qos-sweep names its config --base
+  EXPECT_TRUE(line_of(qos.out, "--config").empty());
+  // qos-sweep keeps its own check of --budget: a CLI11 validation error (exit status 105)
+  EXPECT_EQ(Dcada("qos-sweep --budget 0 --out /nonexistent/x").status, 105);
+  EXPECT_EQ(Dcada("run --budget 0 --out /nonexistent/x").status, 2);  // the config's check
+}
+
 }  // namespace
