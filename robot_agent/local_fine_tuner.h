@@ -12,7 +12,8 @@
 
 namespace dcada::robot {
 
-/// Hyperparameters of local fine-tuning (SPEC §5 table; from config::MethodParams).
+/// Hyperparameters of local fine-tuning (docs/METHODS.md §Hyperparameters; from
+/// config::MethodParams).
 struct FineTuneParams {
   float learning_rate = 3e-4F;
   float grad_clip = 1.0F;

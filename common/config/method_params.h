@@ -9,8 +9,9 @@
 
 namespace dcada::config {
 
-/// The methods the code implements (SPEC §5), in the order of SPEC §5. Parsed once, from the
-/// config's method name; names appear only at the edges (configs, flags, JSON, sweep paths).
+/// The methods the code implements (docs/METHODS.md §Hyperparameters), in that order. Parsed once,
+/// from the config's method name; names appear only at the edges (configs, flags, JSON, sweep
+/// paths).
 enum class Method : std::uint8_t { kDcada, kRandomPerturb, kObsNorm, kLocalFt, kShared };
 
 /// Every method's name, indexed by Method.
@@ -30,8 +31,9 @@ constexpr std::optional<Method> ParseMethod(std::string_view name) {
   return std::nullopt;
 }
 
-/// Hyperparameters of one method (SPEC §5), resolved from configs/methods.pbtxt, the ablation
-/// and the experiment's overrides. A field the method does not use is zero (false).
+/// Hyperparameters of one method (docs/METHODS.md §Hyperparameters), resolved from
+/// configs/methods.pbtxt, the ablation and the experiment's overrides. A field the method does not
+/// use is zero (false).
 struct MethodParams {
   Method kind = Method::kShared;        ///< the method these parameters are for
   std::string ablation;                 ///< "none" or a design ablation of dcada (no_crn, m1, ...)

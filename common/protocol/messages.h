@@ -9,9 +9,9 @@
 #include "common/protocol/field_check.h"
 
 /// The messages exchanged by the simulator server, the robot agents and the coordinator
-/// (SPEC §8), defined once. Each struct maps 1:1 onto a DDS topic type: fixed-width scalar
-/// fields, plus one bounded float array on the world channel's Observation and the two floats
-/// of an Action. Team-channel types are scalar-only (checked below).
+/// (docs/DISTRIBUTED.md §Channels), defined once. Each struct maps 1:1 onto a DDS topic type:
+/// fixed-width scalar fields, plus one bounded float array on the world channel's Observation and
+/// the two floats of an Action. Team-channel types are scalar-only (checked below).
 namespace dcada::protocol {
 
 inline constexpr int kNumRobots = 4;

@@ -13,8 +13,8 @@
 
 namespace dcada::train {
 
-/// Hyperparameters of the A2C pretraining (SPEC §3); the shipped values are the defaults of
-/// `dcada pretrain` and are recorded in each checkpoint's provenance.
+/// Hyperparameters of the A2C pretraining (docs/PRETRAINING.md §The algorithm); the shipped values
+/// are the defaults of `dcada pretrain` and are recorded in each checkpoint's provenance.
 struct A2cConfig {
   int num_envs = 16;  ///< parallel episodes
   int n_steps = 32;   ///< steps per env between updates (batch = envs x steps x 4 robots)
@@ -26,9 +26,9 @@ struct A2cConfig {
   double value_coef = 0.5;
   float max_grad_norm = 0.5F;
   int value_hidden = 64;  ///< the light value network: obs -> 64 -> 64 -> 1 per robot
-  /// Success ends an episode early (SPEC §2) while every env's per-step reward is mostly
-  /// positive, so a return-maximising learner would avoid succeeding. With this on, a success
-  /// termination is bootstrapped like a time-limit truncation (with the value of the last
+  /// Success ends an episode early (docs/SIMULATOR.md §World) while every env's per-step reward is
+  /// mostly positive, so a return-maximising learner would avoid succeeding. With this on, a
+  /// success termination is bootstrapped like a time-limit truncation (with the value of the last
   /// state), which trains the policy to pursue the task instead; horizon ends stay terminal
   /// (time remaining is in the observation).
   bool bootstrap_success = true;

@@ -144,7 +144,7 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   EXPECT_EQ(LoadEnvParams(EnvKind::kMapping), mapping);
 }
 
-// one row of SPEC §2: LiDAR (range, rays) or none, then RGB, depth, FOV
+// one row of docs/SIMULATOR.md §Heterogeneity: LiDAR (range, rays) or none, then RGB, depth, FOV
 SensorSuite Lidar(double range, int rays, bool rgb, bool depth, double fov) {
   return SensorSuite{true, range, rays, rgb, depth, fov};
 }

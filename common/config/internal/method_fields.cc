@@ -64,7 +64,7 @@ const std::vector<std::string>& KnownMethods() {
 }
 
 const std::vector<std::string_view>& UsedFields(Method method) {
-  // what each method's code reads (SPEC §5 table)
+  // what each method's code reads (docs/METHODS.md §Hyperparameters)
   static const std::map<Method, std::vector<std::string_view>> used = {
       {Method::kDcada,
        {"update_interval", "candidates", "sigma", "alpha", "short_rollout_fraction",

@@ -26,7 +26,8 @@ struct MethodField {
 // every hyperparameter field, in the order of methods.proto
 const std::vector<MethodField>& MethodFields();
 
-// the names of the methods the code implements (config::Method), in the order of SPEC §5
+// the names of the methods the code implements (config::Method), in the order of docs/METHODS.md
+// §Hyperparameters
 const std::vector<std::string>& KnownMethods();
 
 // the fields a method uses (all of them must be set in its table entry, no others)

@@ -15,7 +15,8 @@
 
 namespace dcada::sweep::internal {
 
-inline constexpr const char* kTargetLevel = "H3";  // the level of the targeted suites (SPEC §7)
+// the level of the targeted suites (docs/SWEEPS.md §Experiments)
+inline constexpr const char* kTargetLevel = "H3";
 inline constexpr const char* kNone = "none";
 inline constexpr const char* kClean = "clean";
 // the proposed method, contrasted with the others
