@@ -31,6 +31,7 @@ std::string Seconds(std::chrono::milliseconds ms) {
 Outcome Supervise(Supervisor* supervisor, const SupervisePolicy& policy) {
   const Clock::time_point start = Clock::now();
   std::optional<Clock::time_point> drain_deadline;
+  std::optional<Clock::time_point> settle_deadline;
   Outcome outcome;
   // every end but success: stop what still runs
   const auto stop = [&](Outcome::Kind kind) {
@@ -48,7 +49,14 @@ Outcome Supervise(Supervisor* supervisor, const SupervisePolicy& policy) {
         drain_deadline = Clock::now() + policy.drain_timeout;
       }
     }
-    if (!outcome.children.empty()) return stop(Outcome::Kind::kChildFailed);
+    if (!outcome.children.empty()) {
+      if (!settle_deadline) settle_deadline = Clock::now() + policy.failure_settle;
+      if (supervisor->running() == 0 || Clock::now() >= *settle_deadline) {
+        return stop(Outcome::Kind::kChildFailed);
+      }
+      std::this_thread::sleep_for(policy.poll_interval);
+      continue;
+    }
     if (supervisor->running() == 0) return outcome;
     if (policy.stop_requested) {
       outcome.signal = policy.stop_requested();

@@ -18,6 +18,10 @@ struct SupervisePolicy {
   std::chrono::milliseconds stop_grace = kStopGrace;  ///< SIGTERM to SIGKILL
   /// after the primary's success, how long the others have to exit with status 0
   std::chrono::milliseconds drain_timeout{10'000};
+  /// after a child's failure, how long the others have to end by themselves before they are
+  /// stopped: a node that fails tells the others, and the one whose failure started it may
+  /// exit a little after them; every child that fails in this time is named
+  std::chrono::milliseconds failure_settle{1000};
   std::optional<std::chrono::milliseconds> timeout;  ///< the whole run; none when empty
   /// polled every interval: a signal number when the run is to be stopped, else 0
   std::function<int()> stop_requested;
@@ -33,7 +37,8 @@ struct Outcome {
     kInterrupted,  ///< stop_requested returned a signal
   };
   Kind kind = Kind::kSuccess;
-  /// kChildFailed: the children that failed by themselves (first seen first); kLeftover,
+  /// kChildFailed: the children that failed by themselves (first seen first, within the
+  /// failure settle time); kLeftover,
   /// kTimeout, kInterrupted: the children that had to be stopped
   std::vector<std::size_t> children;
   int signal = 0;  ///< kInterrupted: the signal that asked to stop

@@ -117,6 +117,37 @@ TEST_F(SupervisorTest, AFailingChildStopsTheOthersAndIsNamed) {
   EXPECT_EQ(OutcomeName(outcome.kind), "child_failed");
 }
 
+// a node that fails tells the others, which fail too: the one that started it may exit after
+// the first of them, and is named as well
+TEST_F(SupervisorTest, ChildrenThatFailSoonAfterTheFirstAreNamedToo) {
+  Start("sim_server", kSleeper);
+  Start("robot1", "sleep 0.8; echo 'error: robot 1: stopped by SIGTERM'; exit 1");
+  Start("coordinator", "echo 'error: robot 1 failed (see its log)'; exit 1");
+  SupervisePolicy policy = FastPolicy(2);
+  policy.failure_settle = 2500ms;
+  const Outcome outcome = Supervise(sup_.get(), policy);
+  ASSERT_EQ(outcome.kind, Outcome::Kind::kChildFailed);
+  EXPECT_EQ(outcome.children, (std::vector<std::size_t>{2, 1}));
+  EXPECT_TRUE(sup_->result(0).stopped);
+  EXPECT_FALSE(sup_->result(1).stopped);
+  const std::string text = Explain(outcome, *sup_, policy);
+  EXPECT_NE(text.find("robot1 (pid "), std::string::npos) << text;
+  EXPECT_NE(text.find("stopped by SIGTERM"), std::string::npos) << text;
+}
+
+TEST_F(SupervisorTest, AFailureWaitsNoLongerThanTheSettleTime) {
+  Start("sim_server", kSleeper);
+  Start("robot2", kExitThree);
+  SupervisePolicy policy = FastPolicy(0);
+  policy.failure_settle = 200ms;
+  const auto start = std::chrono::steady_clock::now();
+  const Outcome outcome = Supervise(sup_.get(), policy);
+  ASSERT_EQ(outcome.kind, Outcome::Kind::kChildFailed);
+  EXPECT_EQ(outcome.children, std::vector<std::size_t>{1});
+  EXPECT_TRUE(sup_->result(0).stopped);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 200ms);
+}
+
 TEST_F(SupervisorTest, AChildKilledByASignalIsAFailure) {
   Start("sim_server", kSleeper);
   Start("robot1", "kill -SEGV $$");
