@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <utility>
@@ -43,9 +44,10 @@ class CoordinatorNode : internal::NodeBase {
     event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, protocol::kEventTopic);
     control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get());
     report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
-                                logger_qos_.get(), [this](const void* s) { OnReport(s); });
-    status_reader_ =
-        MakeReader(status_topic_, control_qos_.get(), [this](const void* s) { OnStatus(s); });
+                                &dcada_dds_RolloutReport_desc, logger_qos_.get(),
+                                [this](const void* s) { OnReport(s); });
+    status_reader_ = MakeReader(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get(),
+                                [this](const void* s) { OnStatus(s); });
   }
 
   NodeCounters Run() {
@@ -60,22 +62,22 @@ class CoordinatorNode : internal::NodeBase {
         },
         [this] { return "not ready: " + Missing(internal::kStateReady); });
     const Clock::time_point start = Clock::now();
-    std::unique_lock<std::mutex> lock(mu_);
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
-    GuardLocked([this] {
+    try {
       coordinator_.Start(&out_);
       Flush();
-    });
-    const auto stall = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(transport_.stall_timeout_s));
+    } catch (const std::exception& e) {
+      Fail(e.what());
+    }
+    const auto stall = internal::Seconds(transport_.stall_timeout_s);
     Clock::time_point next_progress = Clock::now() + std::chrono::seconds(5);
     while (error_.empty() && !coordinator_.finished()) {
       const Clock::time_point now = Clock::now();
       if (now - last_report_ > stall) {
-        FailLocked("no rollout finished for " +
-                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) + " s after " +
-                   std::to_string(coordinator_.log().steps_used) + " steps");
+        Fail("no rollout finished for " +
+             std::to_string(static_cast<int>(transport_.stall_timeout_s)) + " s after " +
+             std::to_string(coordinator_.log().steps_used) + " steps");
         break;
       }
       if (now >= next_progress) {
@@ -88,7 +90,7 @@ class CoordinatorNode : internal::NodeBase {
                      coordinator_.log().steps_used, options_.experiment.budget,
                      coordinator_.log().nominal_episodes, rate, rate > 0 ? left / rate : 0.0);
       }
-      cv_.wait_for(lock, std::chrono::milliseconds(200));
+      Wait(std::min(next_progress, last_report_ + stall + Clock::duration(1)));
     }
     if (!error_.empty()) {
       TellOthers(internal::kControlAbort);
@@ -96,16 +98,14 @@ class CoordinatorNode : internal::NodeBase {
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     TellOthers(internal::kControlEnd);
-    lock.unlock();
 
     // every process's final counters, for summary.json
-    const bool all = WaitUntil(
-        [this] {
-          std::lock_guard<std::mutex> relock(mu_);
-          return Missing(internal::kStateFinal).empty() || !error_.empty();
-        },
-        std::chrono::seconds(10));
-    lock.lock();
+    const Clock::time_point finals = Clock::now() + std::chrono::seconds(10);
+    bool all = Missing(internal::kStateFinal).empty();
+    while (error_.empty() && !all && Clock::now() < finals) {
+      Wait(finals);
+      all = Missing(internal::kStateFinal).empty();
+    }
     if (!error_.empty()) Abort();
     if (!all) {
       spdlog::warn("coordinator: no final counters from {}", Missing(internal::kStateFinal));
@@ -114,7 +114,6 @@ class CoordinatorNode : internal::NodeBase {
     counters_.written = start_writer_->written() + control_writer_->written();
     for (const Writer* w : TeamWriters()) counters_.written += w->written();
     counters_.dropped = coordinator_.stats().dropped();
-    lock.unlock();
     Finish();
     return counters_;
   }
@@ -155,33 +154,27 @@ class CoordinatorNode : internal::NodeBase {
   }
 
   void OnReport(const void* sample) {
-    Guard([&] {
-      ++counters_.received;
-      protocol::RolloutReport m;
-      if (!FromWire(*static_cast<const dcada_dds_RolloutReport*>(sample), &m)) {
-        ++counters_.malformed;
-        return;
-      }
-      last_report_ = Clock::now();
-      coordinator_.Handle(m, &out_);
-      Flush();
-      if (coordinator_.finished()) cv_.notify_all();
-    });
+    ++counters_.received;
+    protocol::RolloutReport m;
+    if (!FromWire(*static_cast<const dcada_dds_RolloutReport*>(sample), &m)) {
+      ++counters_.malformed;
+      return;
+    }
+    last_report_ = Clock::now();
+    coordinator_.Handle(m, &out_);
+    Flush();
   }
 
   void OnStatus(const void* sample) {
-    Guard([&] {
-      const auto& s = *static_cast<const dcada_dds_ProcessStatus*>(sample);
-      if (s.role > 1 || s.robot < -1 || s.robot >= protocol::kNumRobots) {
-        ++counters_.malformed;
-        return;
-      }
-      peers_[{s.role, s.robot}] = s;
-      if (s.state == internal::kStateFailed) {
-        FailLocked(internal::NodeName(static_cast<Role>(s.role), s.robot) +
-                   " failed (see its log)");
-      }
-    });
+    const auto& s = *static_cast<const dcada_dds_ProcessStatus*>(sample);
+    if (s.role > 1 || s.robot < -1 || s.robot >= protocol::kNumRobots) {
+      ++counters_.malformed;
+      return;
+    }
+    peers_[{s.role, s.robot}] = s;
+    if (s.state == internal::kStateFailed) {
+      Fail(internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)");
+    }
   }
 
   void Flush() {
@@ -238,7 +231,7 @@ class CoordinatorNode : internal::NodeBase {
   coord::Coordinator coordinator_;
   std::unique_ptr<Writer> start_writer_, announce_writer_, return_writer_, decision_writer_,
       event_writer_, control_writer_;
-  std::unique_ptr<Reader> report_reader_, status_reader_;
+  std::unique_ptr<SampleReader> report_reader_, status_reader_;
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
   protocol::Outbox out_;
   Clock::time_point last_report_ = Clock::now();

@@ -40,7 +40,7 @@ class RobotNode : internal::NodeBase {
     ListenForControl();
     obs_reader_ = MakeReader(
         MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(options.robot)),
-        world_qos_.get(), [this](const void* s) { OnObservation(s); });
+        &dcada_dds_Observation_desc, world_qos_.get(), [this](const void* s) { OnObservation(s); });
     team_readers_[0] = TeamReader<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>(
         &dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
     team_readers_[1] = TeamReader<dcada_dds_RolloutReturn, protocol::RolloutReturn>(
@@ -64,21 +64,18 @@ class RobotNode : internal::NodeBase {
           return std::string("simulator: ") + (obs_reader_->matched() >= 1 ? "yes" : "no") +
                  ", coordinator: " + (team_readers_[0]->matched() >= 1 ? "yes" : "no");
         });
-    std::unique_lock<std::mutex> lock(mu_);
-    const auto idle = std::chrono::duration_cast<internal::Clock::duration>(
-        std::chrono::duration<double>(transport_.stall_timeout_s));
+    const auto idle = internal::Seconds(transport_.stall_timeout_s);
     while (error_.empty() && !ended_) {
       if (internal::Clock::now() - last_message_ > idle) {
-        FailLocked(name_ + ": no message for " +
-                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
-                   " s: are the simulator and the coordinator alive?");
+        Fail(name_ + ": no message for " +
+             std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
+             " s: are the simulator and the coordinator alive?");
         break;
       }
-      cv_.wait_for(lock, std::chrono::milliseconds(200));
+      Wait(last_message_ + idle + internal::Clock::duration(1));
     }
     UpdateCounters();
     if (!error_.empty()) Abort();
-    lock.unlock();
     Finish();
     spdlog::info(
         "{}: {} observations ({} of other robots), {} actions, {} accepted updates, {} "
@@ -90,35 +87,31 @@ class RobotNode : internal::NodeBase {
 
  private:
   template <class Wire, class Msg>
-  std::unique_ptr<Reader> TeamReader(const dds_topic_descriptor_t* desc, const char* name) {
+  std::unique_ptr<SampleReader> TeamReader(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return MakeReader(MakeTopic(p, desc, name), team_qos_.get(), [this](const void* sample) {
-      Guard([&] {
-        ++counters_.received;
-        Msg m;
-        if (!FromWire(*static_cast<const Wire*>(sample), &m)) {
-          ++counters_.malformed;
-          return;
-        }
-        agent_.Handle(m, &out_);
-        Flush();
-      });
+    return MakeReader(MakeTopic(p, desc, name), desc, team_qos_.get(), [this](const void* sample) {
+      ++counters_.received;
+      Msg m;
+      if (!FromWire(*static_cast<const Wire*>(sample), &m)) {
+        ++counters_.malformed;
+        return;
+      }
+      agent_.Handle(m, &out_);
+      Flush();
     });
   }
 
   void OnObservation(const void* sample) {
-    Guard([&] {
-      ++counters_.received;
-      ++counters_.observations;
-      protocol::Observation m;
-      if (!FromWire(*static_cast<const dcada_dds_Observation*>(sample), &m)) {
-        ++counters_.malformed;
-        return;
-      }
-      if (m.robot != options_.robot) ++counters_.foreign_observations;
-      agent_.Handle(m, &out_);
-      Flush();
-    });
+    ++counters_.received;
+    ++counters_.observations;
+    protocol::Observation m;
+    if (!FromWire(*static_cast<const dcada_dds_Observation*>(sample), &m)) {
+      ++counters_.malformed;
+      return;
+    }
+    if (m.robot != options_.robot) ++counters_.foreign_observations;
+    agent_.Handle(m, &out_);
+    Flush();
   }
 
   void Flush() {
@@ -146,8 +139,8 @@ class RobotNode : internal::NodeBase {
   std::unique_ptr<nn::Policy> policy_;
   robot::RobotAgent agent_;
   std::unique_ptr<Writer> action_writer_;
-  std::unique_ptr<Reader> obs_reader_;
-  std::array<std::unique_ptr<Reader>, 4> team_readers_;
+  std::unique_ptr<SampleReader> obs_reader_;
+  std::array<std::unique_ptr<SampleReader>, 4> team_readers_;
   protocol::Outbox out_;
 };
 

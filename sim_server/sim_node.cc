@@ -12,11 +12,23 @@
 #include "common/dds/wire.h"
 #include "common/protocol/topics.h"
 #include "sim_server/sim_server.h"
+#include "sim_server/step_deadline.h"
 
 namespace dcada::dds {
 namespace {
 
 using internal::Clock;
+using internal::Seconds;
+using Due = simserver::StepDeadline::Due;
+
+simserver::StepDeadline::Timeouts TimeoutsOf(const config::TransportParams& t) {
+  simserver::StepDeadline::Timeouts d;
+  d.action = t.action_timeout_ms > 0.0 ? Seconds(t.action_timeout_ms / 1000.0)
+                                       : simserver::StepDeadline::Duration::zero();
+  d.robot = Seconds(t.robot_timeout_s);
+  d.stall = Seconds(t.stall_timeout_s);
+  return d;
+}
 
 double Quantile(std::vector<float> v, double q) {
   if (v.empty()) return 0.0;
@@ -29,7 +41,8 @@ class SimNode : internal::NodeBase {
  public:
   explicit SimNode(const NodeOptions& options)
       : NodeBase(options, Role::kSimulator),
-        sim_(options.experiment.env, options.experiment.sensors, options.experiment.stress) {
+        sim_(options.experiment.env, options.experiment.sensors, options.experiment.stress),
+        deadline_(TimeoutsOf(transport_), Clock::now()) {
     const dds_entity_t p = participant_.get();
     for (int i = 0; i < protocol::kNumRobots; ++i) {
       const dds_entity_t topic =
@@ -41,11 +54,12 @@ class SimNode : internal::NodeBase {
                                 &dcada_dds_RolloutReport_desc, logger_qos_.get());
     ListenForControl();
     // reliable whatever the world channel's QoS (coordinator_node.cc)
-    start_reader_ =
-        MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
-                   team_qos_.get(), [this](const void* s) { OnStart(s); });
+    start_reader_ = MakeReader(
+        MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
+        &dcada_dds_RolloutStart_desc, team_qos_.get(), [this](const void* s) { OnStart(s); });
     action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, protocol::kActionTopic),
-                                world_qos_.get(), [this](const void* s) { OnAction(s); });
+                                &dcada_dds_Action_desc, world_qos_.get(),
+                                [this](const void* s) { OnAction(s); });
     rtt_us_.reserve(1 << 16);
   }
 
@@ -74,42 +88,31 @@ class SimNode : internal::NodeBase {
               .append(start_reader_->matched() >= 1 ? "yes" : "no");
           return d;
         });
-    std::unique_lock<std::mutex> lock(mu_);
+    deadline_.MessageReceived(last_message_);
     while (error_.empty() && !ended_) {
-      const Clock::time_point now = Clock::now();
-      Clock::time_point wake = now + std::chrono::milliseconds(200);
-      if (sim_.active()) {
-        const auto robot_deadline = step_sent_ + Seconds(transport_.robot_timeout_s);
-        if (now >= robot_deadline) {
-          FailLocked(MissingRobots() + " sent no action for " +
-                     std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (rollout " +
-                     std::to_string(current_rollout_) + ", step " + std::to_string(sim_.step()) +
-                     ")");
+      switch (deadline_.Check(sim_.active(), Clock::now())) {
+        case Due::kNothing:
+          Wait(deadline_.Next(sim_.active()));
+          deadline_.MessageReceived(last_message_);
           break;
-        }
-        wake = std::min(wake, robot_deadline);
-        if (transport_.action_timeout_ms > 0.0) {
-          const auto action_deadline = step_sent_ + Seconds(transport_.action_timeout_ms / 1000.0);
-          if (now >= action_deadline) {
-            GuardLocked([this] {
-              sim_.StepWithFallback(transport_.fallback == config::Fallback::kHold, &out_);
-              Flush();
-            });
-            continue;
-          }
-          wake = std::min(wake, action_deadline);
-        }
-      } else if (now - last_message_ > Seconds(transport_.stall_timeout_s)) {
-        FailLocked("no rollout started for " +
-                   std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
-                   " s: is the coordinator alive?");
-        break;
+        case Due::kFallback:
+          sim_.StepWithFallback(transport_.fallback == config::Fallback::kHold, &out_);
+          Flush();
+          break;
+        case Due::kRobotTimeout:
+          Fail(MissingRobots() + " sent no action for " +
+               std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (rollout " +
+               std::to_string(current_rollout_) + ", step " + std::to_string(sim_.step()) + ")");
+          break;
+        case Due::kStall:
+          Fail("no rollout started for " +
+               std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
+               " s: is the coordinator alive?");
+          break;
       }
-      cv_.wait_until(lock, wake);
     }
     UpdateCounters();
     if (!error_.empty()) Abort();
-    lock.unlock();
     Finish();
     spdlog::info(
         "simulator: {} rollouts, {} steps, step round trip p50 {:.0f} us, p99 {:.0f} us, "
@@ -120,35 +123,27 @@ class SimNode : internal::NodeBase {
   }
 
  private:
-  static Clock::duration Seconds(double s) {
-    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  }
-
   void OnStart(const void* sample) {
-    Guard([&] {
-      ++counters_.received;
-      protocol::RolloutStart m;
-      if (!FromWire(*static_cast<const dcada_dds_RolloutStart*>(sample), &m)) {
-        ++counters_.malformed;
-        return;
-      }
-      sim_.Handle(m, &out_);
-      Flush();
-    });
+    ++counters_.received;
+    protocol::RolloutStart m;
+    if (!FromWire(*static_cast<const dcada_dds_RolloutStart*>(sample), &m)) {
+      ++counters_.malformed;
+      return;
+    }
+    sim_.Handle(m, &out_);
+    Flush();
   }
 
   void OnAction(const void* sample) {
-    Guard([&] {
-      ++counters_.received;
-      protocol::Action m;
-      if (!FromWire(*static_cast<const dcada_dds_Action*>(sample), &m)) {
-        ++counters_.malformed;
-        return;
-      }
-      ++counters_.actions;
-      sim_.Handle(m, &out_);
-      Flush();
-    });
+    ++counters_.received;
+    protocol::Action m;
+    if (!FromWire(*static_cast<const dcada_dds_Action*>(sample), &m)) {
+      ++counters_.malformed;
+      return;
+    }
+    ++counters_.actions;
+    sim_.Handle(m, &out_);
+    Flush();
   }
 
   // writes what the machine sent; a new step's observations start its clock
@@ -160,9 +155,9 @@ class SimNode : internal::NodeBase {
           const Clock::time_point now = Clock::now();
           if (obs->step > 0 && obs->rollout_id == current_rollout_) {
             rtt_us_.push_back(static_cast<float>(
-                std::chrono::duration<double, std::micro>(now - step_sent_).count()));
+                std::chrono::duration<double, std::micro>(now - deadline_.step_sent()).count()));
           }
-          step_sent_ = now;
+          deadline_.StepSent(now);
           current_rollout_ = obs->rollout_id;
           stepped = true;
         }
@@ -171,14 +166,14 @@ class SimNode : internal::NodeBase {
         obs_writers_[static_cast<std::size_t>(obs->robot)]->Write(&w);
       } else if (const auto* rep = std::get_if<protocol::RolloutReport>(&msg)) {
         rtt_us_.push_back(static_cast<float>(
-            std::chrono::duration<double, std::micro>(Clock::now() - step_sent_).count()));
+            std::chrono::duration<double, std::micro>(Clock::now() - deadline_.step_sent())
+                .count()));
         dcada_dds_RolloutReport w{};
         ToWire(*rep, &w);
         report_writer_->Write(&w);
       }
     }
     out_.clear();
-    cv_.notify_all();
   }
 
   std::string MissingRobots() const {
@@ -206,9 +201,9 @@ class SimNode : internal::NodeBase {
   simserver::SimServer sim_;
   std::array<std::unique_ptr<Writer>, protocol::kNumRobots> obs_writers_;
   std::unique_ptr<Writer> report_writer_;
-  std::unique_ptr<Reader> start_reader_, action_reader_;
+  simserver::StepDeadline deadline_;
+  std::unique_ptr<SampleReader> start_reader_, action_reader_;
   protocol::Outbox out_;
-  Clock::time_point step_sent_ = Clock::now();
   std::uint32_t current_rollout_ = 0;
   std::vector<float> rtt_us_;
 };

@@ -3,7 +3,6 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <stdexcept>
-#include <thread>
 
 namespace dcada::dds {
 namespace {
@@ -55,8 +54,7 @@ QosPtr MakeQos(const config::QosProfile& p) {
   dds_qset_latency_budget(q.get(), Ms(p.latency_budget_ms));
   dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
   dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
-  // no node reads what it writes itself (the coordinator both writes and reads ProcessStatus);
-  // local delivery would also run a listener inside dds_write, under the node's lock
+  // no node reads what it writes itself (the coordinator both writes and reads ProcessStatus)
   dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
   return q;
 }
@@ -86,40 +84,6 @@ dds_entity_t MakeTopic(dds_entity_t participant, const dds_topic_descriptor_t* d
                        const std::string& name) {
   return Check(dds_create_topic(participant, desc, name.c_str(), nullptr, nullptr),
                "creating topic " + name);
-}
-
-Reader::Reader(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos,
-               Callback on_sample)
-    : on_sample_(std::move(on_sample)) {
-  dds_listener_t* listener = dds_create_listener(this);
-  dds_lset_data_available(listener, &Reader::OnData);
-  const dds_entity_t r = dds_create_reader(participant, topic, qos, listener);
-  dds_delete_listener(listener);
-  reader_ = Entity(Check(r, "creating a reader"));
-}
-
-void Reader::OnData(dds_entity_t reader, void* arg) {
-  auto* self = static_cast<Reader*>(arg);
-  constexpr int kBatch = 16;
-  void* samples[kBatch] = {};
-  dds_sample_info_t infos[kBatch];
-  for (;;) {
-    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
-    if (n <= 0) break;
-    for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      ++self->taken_;
-      self->on_sample_(samples[i]);
-    }
-    dds_return_loan(reader, samples, n);
-    if (n < kBatch) break;
-  }
-}
-
-std::uint32_t Reader::matched() const {
-  dds_subscription_matched_status_t st{};
-  if (dds_get_subscription_matched_status(reader_.get(), &st) < 0) return 0;
-  return st.current_count;
 }
 
 std::uint32_t SerializedPayloadSize(const dds_topic_descriptor_t* desc, const void* sample) {
@@ -181,15 +145,6 @@ std::uint32_t Writer::matched() const {
 
 bool Writer::WaitForAcks(std::chrono::milliseconds timeout) {
   return dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
-}
-
-bool WaitUntil(const std::function<bool()>& ready, std::chrono::duration<double> timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!ready()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
 }
 
 }  // namespace dcada::dds

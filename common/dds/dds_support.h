@@ -1,15 +1,13 @@
 #pragma once
 // The thin layer over Cyclone DDS's C API that the three nodes share: errors, a participant in
-// its own domain, QoS from a config profile, topics, readers with a data-available callback,
-// writers and match counting. No dcada protocol logic lives here.
+// its own domain, QoS from a config profile, topics, writers and match counting (readers:
+// sample_reader.h). No dcada protocol logic lives here.
 
 #include <dds/dds.h>
 #include <dds/ddsc/dds_statistics.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -21,8 +19,8 @@ namespace dcada::dds {
 /// Throws std::runtime_error("<what>: <Cyclone's reason>") when ret is negative.
 dds_return_t Check(dds_return_t ret, std::string_view what);
 
-/// A DDS entity deleted on destruction (deleting a participant deletes its children and waits
-/// for their running listeners).
+/// A DDS entity deleted on destruction (deleting a participant deletes its children: readers,
+/// writers, topics, conditions and waitsets).
 class Entity {
  public:
   Entity() = default;
@@ -65,26 +63,6 @@ class Participant {
 dds_entity_t MakeTopic(dds_entity_t participant, const dds_topic_descriptor_t* desc,
                        const std::string& name);
 
-/// A reader whose listener hands every valid sample (as the generated C type) to on_sample,
-/// on Cyclone's receive thread. Samples are taken with loans, so nothing is copied twice.
-class Reader {
- public:
-  using Callback = std::function<void(const void* sample)>;
-  Reader(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos, Callback on_sample);
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-  dds_entity_t get() const { return reader_.get(); }
-  /// Publications matched now.
-  std::uint32_t matched() const;
-  std::uint64_t taken() const { return taken_.load(); }
-
- private:
-  static void OnData(dds_entity_t reader, void* arg);
-  Callback on_sample_;
-  std::atomic<std::uint64_t> taken_{0};
-  Entity reader_;
-};
-
 /// What one writer sent, as the application and Cyclone count it.
 struct WriterStats {
   std::string topic;
@@ -125,8 +103,5 @@ class Writer {
   std::uint32_t fixed_size_ = 0;  ///< the payload size of a fixed-size type, once known
   dds_statistics* stats_ = nullptr;
 };
-
-/// Polls ready() every few milliseconds until it is true (returns true) or timeout passes.
-bool WaitUntil(const std::function<bool()>& ready, std::chrono::duration<double> timeout);
 
 }  // namespace dcada::dds

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "common/dds/stop_signal.h"
 #include "common/protocol/topics.h"
 
 namespace dcada::dds {
@@ -23,12 +24,17 @@ std::string NodeName(Role role, int robot) {
   return "coordinator";
 }
 
+Clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
 NodeBase::NodeBase(const NodeOptions& options, Role role)
     : options_(options),
       transport_(options.experiment.transport),
       role_(role),
       name_(NodeName(role, options.robot)),
       participant_(options.domain, config::TransportProfileXml(transport_.profile)),
+      runner_(participant_.get()),
       world_qos_(MakeQos(transport_.world)),
       team_qos_(MakeQos(transport_.team)),
       logger_qos_(MakeQos(transport_.logger)),
@@ -47,6 +53,16 @@ std::unique_ptr<Writer> NodeBase::MakeWriter(dds_entity_t topic, const dds_topic
   return w;
 }
 
+std::unique_ptr<SampleReader> NodeBase::MakeReader(dds_entity_t topic,
+                                                   const dds_topic_descriptor_t* desc,
+                                                   const dds_qos_t* qos,
+                                                   SampleReader::Callback cb) {
+  auto r = std::make_unique<SampleReader>(participant_.get(), topic, desc, qos, std::move(cb));
+  runner_.Add(r.get());
+  readers_.push_back(r.get());
+  return r;
+}
+
 void NodeBase::CollectWriterStats() {
   counters_.topics.clear();
   for (const Writer* w : writers_) {
@@ -60,28 +76,23 @@ void NodeBase::CollectWriterStats() {
 }
 
 NodeBase::~NodeBase() {
-  // the participant goes first: its listeners stop before the node's members do
+  // the participant goes first, with every reader, writer and condition of it
   participant_.Reset();
 }
 
-void NodeBase::Guard(const std::function<void()>& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  last_message_ = Clock::now();
-  if (!error_.empty()) return;
-  GuardLocked(f);
-}
-
-void NodeBase::GuardLocked(const std::function<void()>& f) {
+void NodeBase::Wait(Clock::time_point deadline) {
   try {
-    f();
+    if (runner_.Wait(deadline) == NodeRunner::Wake::kStopped) {
+      Fail(name_ + ": stopped by " + StopSignalName(StopSignal::Received()));
+    }
+    if (runner_.taken() > 0) last_message_ = Clock::now();
   } catch (const std::exception& e) {
-    FailLocked(e.what());
+    Fail(e.what());
   }
 }
 
-void NodeBase::FailLocked(const std::string& message) {
+void NodeBase::Fail(const std::string& message) {
   if (error_.empty()) error_ = message;
-  cv_.notify_all();
 }
 
 void NodeBase::PublishStatus(std::uint8_t state) {
@@ -109,63 +120,48 @@ void NodeBase::PublishStatus(std::uint8_t state) {
 }
 
 void NodeBase::ListenForControl() {
-  control_reader_ = std::make_unique<Reader>(
-      participant_.get(), control_topic_, control_qos_.get(), [this](const void* sample) {
-        const auto& m = *static_cast<const dcada_dds_RunControl*>(sample);
-        std::lock_guard<std::mutex> lock(mu_);
-        if (m.kind == kControlEnd) {
-          ended_ = true;
-          cv_.notify_all();
-        } else if (m.kind == kControlAbort) {
-          FailLocked("the coordinator aborted the run");
-        }
-      });
+  control_reader_ = MakeReader(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get(),
+                               [this](const void* sample) {
+                                 const auto& m = *static_cast<const dcada_dds_RunControl*>(sample);
+                                 if (m.kind == kControlEnd) {
+                                   ended_ = true;
+                                 } else if (m.kind == kControlAbort) {
+                                   Fail("the coordinator aborted the run");
+                                 }
+                               });
 }
 
 void NodeBase::WaitForPeers(const std::function<bool()>& ready,
                             const std::function<std::string()>& describe) {
-  const auto timeout = std::chrono::duration<double>(transport_.discovery_timeout_s);
-  const bool ok = WaitUntil(
-      [&] {
-        std::lock_guard<std::mutex> lock(mu_);
-        return !error_.empty() || ready();
-      },
-      timeout);
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!error_.empty()) Abort();
+  // every reader and writer wakes the thread when its matching changes
+  for (const Writer* w : writers_) runner_.WatchPublicationMatched(w->get());
+  for (const SampleReader* r : readers_) runner_.WatchSubscriptionMatched(r->get());
+  const Clock::time_point deadline = Clock::now() + Seconds(transport_.discovery_timeout_s);
+  bool ok = ready();
+  while (error_.empty() && !ok && Clock::now() < deadline) {
+    Wait(deadline);
+    ok = ready();
   }
+  runner_.UnwatchMatches();
+  if (!error_.empty()) Abort();
   if (!ok) {
-    std::string msg = name_;
-    msg.append(": not every peer appeared within ")
-        .append(std::to_string(static_cast<int>(transport_.discovery_timeout_s)))
-        .append(" s (")
-        .append(describe())
-        .append(")");
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      FailLocked(msg);
-    }
+    Fail(name_ + ": not every peer appeared within " +
+         std::to_string(static_cast<int>(transport_.discovery_timeout_s)) + " s (" + describe() +
+         ")");
     Abort();
   }
-  std::lock_guard<std::mutex> lock(mu_);
   PublishStatus(kStateReady);
   last_message_ = Clock::now();
   spdlog::info("{}: every peer matched; ready", name_);
 }
 
 void NodeBase::Finish() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    PublishStatus(kStateFinal);
-  }
+  PublishStatus(kStateFinal);
   status_writer_->WaitForAcks(std::chrono::milliseconds(2000));
-  std::lock_guard<std::mutex> lock(mu_);
   CollectWriterStats();
 }
 
 void NodeBase::Abort() {
-  // callers hold the node's lock or have stopped the listeners' updates to error_
   const std::string error = error_;
   try {
     PublishStatus(kStateFailed);

@@ -1,18 +1,19 @@
 #pragma once
-// internal: what the three nodes share: the participant and QoS of the run, the node's lock and
-// failure state, its ProcessStatus writer and (for the simulator and robots) the RunControl
-// reader that ends the run.
+// internal: what the three nodes share: the participant and QoS of the run, the node's one
+// thread (a NodeRunner: every reader's callback runs on the thread that waits), its failure
+// state, its ProcessStatus writer and (for the simulator and robots) the RunControl reader that
+// ends the run.
 
 #include <chrono>
-#include <condition_variable>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "common/dds/dds_support.h"
 #include "common/dds/node.h"
+#include "common/dds/node_runner.h"
+#include "common/dds/sample_reader.h"
 #include "dcada.h"
 
 namespace dcada::dds::internal {
@@ -28,6 +29,9 @@ inline constexpr std::uint8_t kControlAbort = 2;
 /// "simulator", "robot 2", "coordinator"
 std::string NodeName(Role role, int robot);
 
+/// A duration in seconds as the clock's duration.
+Clock::duration Seconds(double s);
+
 class NodeBase {
  protected:
   NodeBase(const NodeOptions& options, Role role);
@@ -35,18 +39,20 @@ class NodeBase {
   NodeBase(const NodeBase&) = delete;
   NodeBase& operator=(const NodeBase&) = delete;
 
-  /// Runs f under the node's lock (from a listener); an exception fails the node.
-  void Guard(const std::function<void()>& f);
-  /// The same with the lock already held (the main loop).
-  void GuardLocked(const std::function<void()>& f);
-  /// Records the first failure and wakes the main loop (lock held).
-  void FailLocked(const std::string& message);
-  /// Publishes this node's ProcessStatus with counters_ (lock held or not running listeners).
+  /// One wake-up of the node's thread: waits until samples arrive, a matched status changes,
+  /// the node is stopped or `deadline` passes, and runs the readers' callbacks. A stop (SIGINT,
+  /// SIGTERM) or a callback's exception becomes the node's failure; samples refresh
+  /// last_message_.
+  void Wait(Clock::time_point deadline);
+  /// Records the first failure.
+  void Fail(const std::string& message);
+  /// Publishes this node's ProcessStatus with counters_.
   void PublishStatus(std::uint8_t state);
   /// Subscribes to RunControl: kControlEnd sets ended_, kControlAbort fails the node.
   void ListenForControl();
-  /// Waits for the peers of this node (ready() polled) within the discovery timeout; throws
-  /// with describe() appended when they do not appear.
+  /// Waits for the peers of this node (ready() checked at each matched-status change and
+  /// sample) within the discovery timeout; throws with describe() appended when they do not
+  /// appear.
   void WaitForPeers(const std::function<bool()>& ready,
                     const std::function<std::string()>& describe);
   /// After the run: final status, acknowledged before the participant goes.
@@ -57,25 +63,22 @@ class NodeBase {
   /// A writer whose samples, bytes and retransmits end up in counters_.topics.
   std::unique_ptr<Writer> MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
                                      const dds_qos_t* qos);
-
-  std::unique_ptr<Reader> MakeReader(dds_entity_t topic, const dds_qos_t* qos,
-                                     Reader::Callback cb) {
-    return std::make_unique<Reader>(participant_.get(), topic, qos, std::move(cb));
-  }
+  /// A reader whose callback runs in Wait, on the node's thread.
+  std::unique_ptr<SampleReader> MakeReader(dds_entity_t topic, const dds_topic_descriptor_t* desc,
+                                           const dds_qos_t* qos, SampleReader::Callback cb);
 
   const NodeOptions& options_;
   const config::TransportParams& transport_;
   Role role_;
   std::string name_;
   Participant participant_;
+  NodeRunner runner_;
   QosPtr world_qos_, team_qos_, logger_qos_, control_qos_;
   dds_entity_t status_topic_ = 0;
   dds_entity_t control_topic_ = 0;
   std::unique_ptr<Writer> status_writer_;
-  std::unique_ptr<Reader> control_reader_;
+  std::unique_ptr<SampleReader> control_reader_;
 
-  std::mutex mu_;
-  std::condition_variable cv_;
   std::string error_;
   bool ended_ = false;
   Clock::time_point last_message_ = Clock::now();
@@ -85,6 +88,7 @@ class NodeBase {
   /// Fills counters_.topics from every writer made by MakeWriter.
   void CollectWriterStats();
   std::vector<const Writer*> writers_;
+  std::vector<const SampleReader*> readers_;
 };
 
 }  // namespace dcada::dds::internal

@@ -11,6 +11,7 @@
 #include "common/core/build_info.h"
 #include "common/dds/node.h"
 #include "common/dds/node_base.h"
+#include "common/dds/stop_signal.h"
 
 namespace dcada::dds {
 namespace {
@@ -89,7 +90,9 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S.%e] [%l] %v");
   spdlog::set_level(spdlog::level::from_str(log_level));
-  // a terminal's Ctrl-C reaches the whole process group; the launcher stops the run
+  // SIGINT and SIGTERM stop the node through its waitset: it reports its failure to the others
+  // and writes proc/<name>.json (blocked from here on in every thread: before any starts)
+  const StopSignal stop_signal;
   std::signal(SIGPIPE, SIG_IGN);
 
   options.run_dir = run_dir;

@@ -5,3 +5,6 @@ dcada_add_test(dds_distributed_test LABEL integration TIMEOUT 600 SOURCES distri
                LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
 add_dependencies(dds_distributed_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
 dcada_add_test(dds_node_runner_test LABEL unit SOURCES node_runner_test.cc LIBS dcada::dds)
+dcada_add_test(dds_stop_test LABEL integration TIMEOUT 300 SOURCES stop_test.cc
+               LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
+add_dependencies(dds_stop_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)

@@ -21,6 +21,7 @@
 #include "common/dds/dds_support.h"
 #include "common/launch/supervisor.h"
 #include "common/protocol/topics.h"
+#include "tests/dds/process_test_util.h"
 
 namespace dcada::dds {
 namespace {
@@ -28,74 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Json = nlohmann::json;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "dcada-dds-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// the processes whose command line mentions `needle` (the run directory)
-std::vector<pid_t> ProcessesMentioning(const std::string& needle) {
-  std::vector<pid_t> pids;
-  for (const auto& entry : fs::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string cmd = ReadFile(entry.path() / "cmdline");
-    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
-    if (cmd.find(needle) == std::string::npos) continue;
-    // a zombie has been stopped already
-    const std::string stat = ReadFile(entry.path() / "stat");
-    const auto close = stat.rfind(')');
-    if (close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z') continue;
-    pids.push_back(static_cast<pid_t>(std::stol(name)));
-  }
-  return pids;
-}
-
-std::vector<std::string> Dcada(std::vector<std::string> args) {
-  args.insert(args.begin(), std::string(DCADA_BINARY_DIR) + "/dcada");
-  return args;
-}
-
-// a child process of the test (the launcher, or dcada run), reaped by the test
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const fs::path& log) : log_(log) {
-    index_ = sup_.Start({"child", argv, log});
-  }
-  bool running() {
-    sup_.Poll();
-    return sup_.result(index_).running();
-  }
-  // the exit code, or -1 when it had to be stopped
-  int Wait(std::chrono::seconds limit = 240s) {
-    const auto deadline = std::chrono::steady_clock::now() + limit;
-    while (running() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(20ms);
-    sup_.StopAll(3000ms, 20ms);
-    const launch::ChildResult& r = sup_.result(index_);
-    return r.state == launch::ChildState::kExited ? r.exit_code : -1;
-  }
-  std::string log() const { return ReadFile(log_); }
-
- private:
-  launch::Supervisor sup_;
-  std::size_t index_ = 0;
-  fs::path log_;
-};
+using namespace test;
 
 // summary.json without the fields that measure time (and the command-dependent policy path)
 Json Comparable(const fs::path& summary) {
@@ -103,16 +37,6 @@ Json Comparable(const fs::path& summary) {
   j.erase("wall_seconds");
   j.erase("steps_per_second");
   return j;
-}
-
-std::vector<std::string> RunFlags(const std::string& method, const std::string& budget) {
-  return {"--env", "mapping", "--level", "H3",       "--method",
-          method,  "--seed",  "3",       "--budget", budget};
-}
-
-// one unused domain id per test process, away from the launcher's choices
-std::uint32_t TestDomain(int offset) {
-  return 20 + static_cast<std::uint32_t>((getpid() * 7 + offset) % 70);
 }
 
 TEST(Distributed, EveryMethodGivesTheInProcessResultsBitForBit) {
