@@ -19,7 +19,7 @@
 namespace dcada::dds {
 namespace {
 
-using internal::Clock;
+using Clock = NodeRunner::Clock;      // of the runner's deadlines
 using PeerKey = std::pair<int, int>;  // (role, robot)
 
 // what the policy source of summary.json says; the coordinator never loads the policy
@@ -90,7 +90,7 @@ class CoordinatorNode : internal::NodeBase {
                      coordinator_.log().steps_used, options_.experiment.budget,
                      coordinator_.log().nominal_episodes, rate, rate > 0 ? left / rate : 0.0);
       }
-      Wait(std::min(next_progress, last_report_ + stall + Clock::duration(1)));
+      Woke(runner_.Wait(std::min(next_progress, last_report_ + stall + Clock::duration(1))));
     }
     if (!error_.empty()) {
       TellOthers(internal::kControlAbort);
@@ -103,7 +103,7 @@ class CoordinatorNode : internal::NodeBase {
     const Clock::time_point finals = Clock::now() + std::chrono::seconds(10);
     bool all = Missing(internal::kStateFinal).empty();
     while (error_.empty() && !all && Clock::now() < finals) {
-      Wait(finals);
+      Woke(runner_.Wait(finals));
       all = Missing(internal::kStateFinal).empty();
     }
     if (!error_.empty()) Abort();

@@ -36,6 +36,11 @@ print("| process | user CPU s | system CPU s | peak RSS MiB |")
 print("|---|---:|---:|---:|")
 for p in procs:
     print("| %s | %.2f | %.2f | %.1f |" % (p["name"], p["user_cpu_s"], p["system_cpu_s"], p["max_rss_mib"]))
+wakeups = ["%s %.2f" % (p["name"], p["proc"]["counters"]["wakeups"] / max(b["steps_used"], 1))
+           for p in procs if "wakeups" in p.get("proc", {}).get("counters", {})]
+if wakeups:
+    print()
+    print("wake-ups of each node's thread (from its waitset) per joint step: " + ", ".join(wakeups))
 sim = [p for p in procs if p["name"] == "sim_server"][0].get("proc", {}).get("counters", {})
 if sim:
     print()

@@ -66,13 +66,13 @@ class RobotNode : internal::NodeBase {
         });
     const auto idle = internal::Seconds(transport_.stall_timeout_s);
     while (error_.empty() && !ended_) {
-      if (internal::Clock::now() - last_message_ > idle) {
+      if (NodeRunner::Clock::now() - last_message_ > idle) {
         Fail(name_ + ": no message for " +
              std::to_string(static_cast<int>(transport_.stall_timeout_s)) +
              " s: are the simulator and the coordinator alive?");
         break;
       }
-      Wait(last_message_ + idle + internal::Clock::duration(1));
+      Woke(runner_.Wait(last_message_ + idle + NodeRunner::Clock::duration(1)));
     }
     UpdateCounters();
     if (!error_.empty()) Abort();

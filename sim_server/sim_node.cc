@@ -17,7 +17,7 @@
 namespace dcada::dds {
 namespace {
 
-using internal::Clock;
+using Clock = NodeRunner::Clock;  // of the runner's deadlines
 using internal::Seconds;
 using Due = simserver::StepDeadline::Due;
 
@@ -92,7 +92,7 @@ class SimNode : internal::NodeBase {
     while (error_.empty() && !ended_) {
       switch (deadline_.Check(sim_.active(), Clock::now())) {
         case Due::kNothing:
-          Wait(deadline_.Next(sim_.active()));
+          Woke(runner_.Wait(deadline_.Next(sim_.active())));
           deadline_.MessageReceived(last_message_);
           break;
         case Due::kFallback:

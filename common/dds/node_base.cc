@@ -80,14 +80,17 @@ NodeBase::~NodeBase() {
   participant_.Reset();
 }
 
-void NodeBase::Wait(Clock::time_point deadline) {
-  try {
-    if (runner_.Wait(deadline) == NodeRunner::Wake::kStopped) {
-      Fail(name_ + ": stopped by " + StopSignalName(StopSignal::Received()));
-    }
-    if (runner_.taken() > 0) last_message_ = Clock::now();
-  } catch (const std::exception& e) {
-    Fail(e.what());
+void NodeBase::Woke(NodeRunner::Wake wake) {
+  ++counters_.wakeups;
+  if (wake == NodeRunner::Wake::kStopped) {
+    Fail(name_ + ": stopped by " + StopSignalName(StopSignal::Received()));
+  } else if (wake == NodeRunner::Wake::kFailed) {
+    Fail(runner_.failure());
+  }
+  if (runner_.taken() > 0) {
+    last_message_ = Clock::now();
+  } else {
+    ++counters_.idle_wakeups;
   }
 }
 
@@ -139,7 +142,7 @@ void NodeBase::WaitForPeers(const std::function<bool()>& ready,
   const Clock::time_point deadline = Clock::now() + Seconds(transport_.discovery_timeout_s);
   bool ok = ready();
   while (error_.empty() && !ok && Clock::now() < deadline) {
-    Wait(deadline);
+    Woke(runner_.Wait(deadline));
     ok = ready();
   }
   runner_.UnwatchMatches();

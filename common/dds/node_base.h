@@ -18,7 +18,7 @@
 
 namespace dcada::dds::internal {
 
-using Clock = std::chrono::steady_clock;
+using Clock = NodeRunner::Clock;
 
 inline constexpr std::uint8_t kStateReady = 0;
 inline constexpr std::uint8_t kStateFinal = 1;
@@ -39,11 +39,11 @@ class NodeBase {
   NodeBase(const NodeBase&) = delete;
   NodeBase& operator=(const NodeBase&) = delete;
 
-  /// One wake-up of the node's thread: waits until samples arrive, a matched status changes,
-  /// the node is stopped or `deadline` passes, and runs the readers' callbacks. A stop (SIGINT,
-  /// SIGTERM) or a callback's exception becomes the node's failure; samples refresh
-  /// last_message_.
-  void Wait(Clock::time_point deadline);
+  /// What the node makes of one wake-up of its thread (runner_.Wait: samples arrived and were
+  /// handed to the readers' callbacks, a matched status changed, the node was stopped, or the
+  /// deadline passed): a stop (SIGINT, SIGTERM) or a callback's exception becomes the node's
+  /// failure; samples refresh last_message_.
+  void Woke(NodeRunner::Wake wake);
   /// Records the first failure.
   void Fail(const std::string& message);
   /// Publishes this node's ProcessStatus with counters_.

@@ -54,6 +54,8 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"fallback_actions", c.fallback_actions},
           {"late_actions", c.late_actions},
           {"steps_skipped", c.steps_skipped},
+          {"wakeups", c.wakeups},
+          {"idle_wakeups", c.idle_wakeups},
           {"step_rtt_p50_us", c.rtt_p50_us},
           {"step_rtt_p99_us", c.rtt_p99_us},
           {"step_rtt_max_us", c.rtt_max_us},

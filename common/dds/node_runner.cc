@@ -1,6 +1,7 @@
 #include "common/dds/node_runner.h"
 
 #include <algorithm>
+#include <exception>
 
 #include "common/dds/stop_signal.h"
 
@@ -83,7 +84,12 @@ NodeRunner::Wake NodeRunner::Wait(Clock::time_point deadline) {
   for (const std::size_t index : ready_) {
     const Entry& e = entries_[index];
     if (e.reader != nullptr) {
-      taken_ += e.reader->TakeAll();
+      try {
+        taken_ += e.reader->TakeAll();
+      } catch (const std::exception& ex) {
+        failure_ = ex.what();
+        return Wake::kFailed;
+      }
     } else {
       std::uint32_t status = 0;
       dds_take_status(e.entity, &status, e.mask);  // resets the trigger

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "common/dds/dds_support.h"
@@ -24,6 +25,7 @@ class NodeRunner {
     kEvent,    ///< samples were handed over or a matched status changed
     kTimeout,  ///< the deadline passed first
     kStopped,  ///< Stop() or a stop signal (it stays stopped)
+    kFailed,   ///< a reader's callback threw: failure() says what
   };
 
   explicit NodeRunner(dds_entity_t participant);
@@ -41,7 +43,11 @@ class NodeRunner {
 
   /// Blocks until something is attached triggers or `deadline` passes (Clock::time_point::max():
   /// no deadline), then takes every triggered reader's samples in the order they were added.
+  /// A callback's exception ends the wake-up (kFailed): the rest of that reader's batch is
+  /// dropped with it, the readers not reached yet keep their samples for the next Wait.
   Wake Wait(Clock::time_point deadline);
+  /// The message of the last callback exception.
+  const std::string& failure() const { return failure_; }
   /// Samples handed over by the last Wait.
   std::size_t taken() const { return taken_; }
 
@@ -65,6 +71,7 @@ class NodeRunner {
   std::vector<dds_attach_t> triggered_;
   std::vector<std::size_t> ready_;
   std::size_t taken_ = 0;
+  std::string failure_;
 };
 
 /// `deadline` as the absolute time of dds_waitset_wait_until (Cyclone's wall clock): DDS_NEVER

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -105,6 +106,35 @@ TEST_F(RunnerTest, OneWakeUpTakesEverySampleOnTheWaitingThreadIntoReusedBuffers)
   EXPECT_EQ(buffers.size(), static_cast<std::size_t>(SampleReader::kBatch));
   EXPECT_EQ(threads, std::set<std::thread::id>{std::this_thread::get_id()});
   EXPECT_EQ(runner.Wait(Clock::now() + 50ms), NodeRunner::Wake::kTimeout);
+}
+
+TEST_F(RunnerTest, ACallbacksExceptionIsTheWakeUpsFailure) {
+  const std::string name = UniqueTopic("throw");
+  int seen = 0;
+  SampleReader reader(reader_side_.get(), Topic(reader_side_.get(), name),
+                      &dcada_dds_Observation_desc, qos_.get(), [&](const void*) {
+                        if (++seen == 1) throw std::runtime_error("robot 9: a bad sample");
+                      });
+  NodeRunner runner(reader_side_.get());
+  runner.Add(&reader);
+  runner.WatchSubscriptionMatched(reader.get());
+  Writer writer(writer_side_.get(), Topic(writer_side_.get(), name), &dcada_dds_Observation_desc,
+                qos_.get());
+  const auto deadline = Clock::now() + 10s;
+  while ((reader.matched() < 1 || writer.matched() < 1) && Clock::now() < deadline) {
+    runner.Wait(deadline);
+  }
+  runner.UnwatchMatches();
+  for (int i = 0; i < 3; ++i) {
+    dcada_dds_Observation o{};
+    o.step = i;
+    writer.Write(&o);
+  }
+  EXPECT_EQ(runner.Wait(Clock::now() + 5s), NodeRunner::Wake::kFailed);
+  EXPECT_EQ(runner.failure(), "robot 9: a bad sample");
+  // the samples taken with the bad one are gone with it; none is handed twice
+  EXPECT_EQ(runner.Wait(Clock::now() + 100ms), NodeRunner::Wake::kTimeout);
+  EXPECT_EQ(seen, 1);
 }
 
 TEST_F(RunnerTest, ADeadlineEndsTheWaitAndAStopEndsEveryWait) {
