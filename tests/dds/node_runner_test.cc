@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -55,6 +56,20 @@ class RunnerTest : public ::testing::Test {
     return MakeTopic(participant, &dcada_dds_Observation_desc, name);
   }
 
+  // a writer of `name` matched with `reader`, waited for on the runner's status conditions
+  std::unique_ptr<Writer> MatchedWriter(const std::string& name, NodeRunner* runner,
+                                        const SampleReader& reader) {
+    runner->WatchSubscriptionMatched(reader.get());
+    auto writer = std::make_unique<Writer>(writer_side_.get(), Topic(writer_side_.get(), name),
+                                           &dcada_dds_Observation_desc, qos_.get());
+    const auto deadline = Clock::now() + 10s;
+    while ((reader.matched() < 1 || writer->matched() < 1) && Clock::now() < deadline &&
+           runner->Wait(deadline) != NodeRunner::Wake::kStopped) {
+    }
+    runner->UnwatchMatches();
+    return writer;
+  }
+
   std::uint32_t domain_;
   Participant writer_side_;
   Entity reader_side_;
@@ -75,15 +90,8 @@ TEST_F(RunnerTest, OneWakeUpTakesEverySampleOnTheWaitingThreadIntoReusedBuffers)
                       });
   NodeRunner runner(reader_side_.get());
   runner.Add(&reader);
-  runner.WatchSubscriptionMatched(reader.get());
-  Writer writer(writer_side_.get(), Topic(writer_side_.get(), name), &dcada_dds_Observation_desc,
-                qos_.get());
-  const auto deadline = Clock::now() + 10s;
-  while ((reader.matched() < 1 || writer.matched() < 1) && Clock::now() < deadline) {
-    ASSERT_NE(runner.Wait(deadline), NodeRunner::Wake::kStopped);
-  }
+  const std::unique_ptr<Writer> writer = MatchedWriter(name, &runner, reader);
   ASSERT_EQ(reader.matched(), 1U);
-  runner.UnwatchMatches();
 
   std::vector<float> values(70, 0.5F);
   for (int round = 0; round < 2; ++round) {
@@ -92,7 +100,7 @@ TEST_F(RunnerTest, OneWakeUpTakesEverySampleOnTheWaitingThreadIntoReusedBuffers)
       o.step = round * 40 + i;
       o.values._length = o.values._maximum = static_cast<std::uint32_t>(values.size());
       o.values._buffer = values.data();
-      writer.Write(&o);
+      writer->Write(&o);
     }
     // local delivery is done when Write returns: one wake-up takes all 40
     ASSERT_EQ(runner.Wait(Clock::now() + 5s), NodeRunner::Wake::kEvent);
@@ -117,18 +125,12 @@ TEST_F(RunnerTest, ACallbacksExceptionIsTheWakeUpsFailure) {
                       });
   NodeRunner runner(reader_side_.get());
   runner.Add(&reader);
-  runner.WatchSubscriptionMatched(reader.get());
-  Writer writer(writer_side_.get(), Topic(writer_side_.get(), name), &dcada_dds_Observation_desc,
-                qos_.get());
-  const auto deadline = Clock::now() + 10s;
-  while ((reader.matched() < 1 || writer.matched() < 1) && Clock::now() < deadline) {
-    runner.Wait(deadline);
-  }
-  runner.UnwatchMatches();
+  const std::unique_ptr<Writer> writer = MatchedWriter(name, &runner, reader);
+  ASSERT_EQ(reader.matched(), 1U);
   for (int i = 0; i < 3; ++i) {
     dcada_dds_Observation o{};
     o.step = i;
-    writer.Write(&o);
+    writer->Write(&o);
   }
   EXPECT_EQ(runner.Wait(Clock::now() + 5s), NodeRunner::Wake::kFailed);
   EXPECT_EQ(runner.failure(), "robot 9: a bad sample");
