@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
 done
 
 packages=(
-  build-essential cmake pkg-config git clang-format
+  build-essential cmake pkg-config git clang-format clang-tidy
   libeigen3-dev
   cyclonedds-dev cyclonedds-tools
   libprotobuf-dev protobuf-compiler
