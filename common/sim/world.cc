@@ -121,31 +121,31 @@ void World::CountCollisions(WorldState* s) const {
   }
 }
 
-void World::SenseClean(WorldState* s, int i, float* out) const {
-  const auto iu = static_cast<std::size_t>(i);
+void World::SenseClean(WorldState* s, int robot, float* out) const {
+  const auto iu = static_cast<std::size_t>(robot);
   const auto& c = params_.common;
-  const auto& robot = s->robots[iu];
+  const auto& self = s->robots[iu];
   const auto& g = geometry_[iu];
   core::Rng& rng = s->sensor_rng[iu];
   const double size = task_->world_size();
   // proprioception and task features
-  out[0] = static_cast<float>(robot.pos.x / size);
-  out[1] = static_cast<float>(robot.pos.y / size);
-  out[2] = static_cast<float>(robot.vel.x);
-  out[3] = static_cast<float>(robot.vel.y);
-  task_->Extra(*s, i, out + layout_.extra_offset());
+  out[0] = static_cast<float>(self.pos.x / size);
+  out[1] = static_cast<float>(self.pos.y / size);
+  out[2] = static_cast<float>(self.vel.x);
+  out[3] = static_cast<float>(self.vel.y);
+  task_->Extra(*s, robot, out + layout_.extra_offset());
   // range sensors see obstacles, walls and (optionally) the other robots
   Scene scene;
   scene.world_size = size;
   scene.obstacles = &s->obstacles;
   if (c.lidar_sees_robots) {
     for (int k = 0; k < kNumRobots; ++k) {
-      if (k == i) continue;
+      if (k == robot) continue;
       const auto& p = s->robots[static_cast<std::size_t>(k)].pos;
       scene.robots[static_cast<std::size_t>(scene.num_robots++)] = {p.x, p.y, c.robot_radius};
     }
   }
-  SenseLidar(g, scene, robot, c.lidar_noise_std, rng, &s->scratch_rays,
+  SenseLidar(g, scene, self, c.lidar_noise_std, rng, &s->scratch_rays,
              out + layout_.lidar_offset());
   // camera targets: pending task targets, or teammates where the task has none
   auto& visual = s->scratch_visual;
@@ -159,13 +159,13 @@ void World::SenseClean(WorldState* s, int i, float* out) const {
   }
   if (task_->RgbSeesTeammates()) {
     for (int k = 0; k < kNumRobots; ++k) {
-      if (k != i)
+      if (k != robot)
         visual.push_back({s->robots[static_cast<std::size_t>(k)].pos, c.robot_radius, 1.0F});
     }
   }
-  SenseRgb(g, s->obstacles, robot, visual, c.depth_range, c.rgb_noise_std, rng,
+  SenseRgb(g, s->obstacles, self, visual, c.depth_range, c.rgb_noise_std, rng,
            out + layout_.rgb_offset());
-  SenseDepth(g, scene, robot, c.depth_range, c.depth_noise_std, rng, out + layout_.depth_offset());
+  SenseDepth(g, scene, self, c.depth_range, c.depth_noise_std, rng, out + layout_.depth_offset());
 }
 
 void World::Observe(WorldState* s, bool first) const {

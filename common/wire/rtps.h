@@ -29,6 +29,7 @@ using GuidPrefix = std::array<std::uint8_t, 12>;
 struct Guid {
   GuidPrefix prefix{};
   std::uint32_t entity = 0;  ///< big-endian on the wire: key << 8 | kind
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 flags the 0 of the synthesized <=>
   auto operator<=>(const Guid&) const = default;
 };
 

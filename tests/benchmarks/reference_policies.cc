@@ -9,7 +9,9 @@
 
 namespace {
 
-using namespace dcada;
+namespace config = dcada::config;
+namespace eval = dcada::eval;
+namespace sim = dcada::sim;
 
 // in the robot's frame: to the goal summary when carrying (warehouse), else towards the nearest
 // visible target (RGB slot 0; in warehouse packages only), else ahead with a slight turn,
