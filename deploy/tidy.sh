@@ -46,8 +46,9 @@ elif [ "$failed" -gt 0 ]; then
   # clang-tidy failed without a finding in the usual form (e.g. a missing header): show why
   for f in "$logs"/*.failed; do cat "${f%.failed}"; done
 fi
-checks=$(printf '%s' "$findings" | grep -oE '\[[a-z0-9.,-]+\]$' | sort | uniq -c | sort -rn |
+checks=$(printf '%s' "$findings" | grep -oE '\[[a-z0-9.,-]+\]$' |
+  sed 's/,-warnings-as-errors//; s/[][]//g' | sort | uniq -c | sort -rn |
   awk '{printf "%s%s %s", sep, $2, $1; sep=", "}')
-echo "tidy: ${#files[@]} files, $count findings${checks:+ ($checks)}, $failed files failed," \
+echo "tidy: ${#files[@]} files, $count findings${checks:+ ($checks)}, $failed files not clean," \
   "$(($(date +%s) - start)) s"
 [ "$count" -eq 0 ] && [ "$failed" -eq 0 ]

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -82,9 +84,13 @@ Reference ReferenceForward(const PolicyArch& arch, const std::vector<NamedTensor
   return ref;
 }
 
+bool SameBits(float x, float y) {
+  return std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y);
+}
+
 bool SameBits(const PolicyOutput& a, const PolicyOutput& b) {
-  return std::memcmp(a.mean.data(), b.mean.data(), sizeof(float) * 2) == 0 &&
-         std::memcmp(a.log_std.data(), b.log_std.data(), sizeof(float) * 2) == 0;
+  return SameBits(a.mean[0], b.mean[0]) && SameBits(a.mean[1], b.mean[1]) &&
+         SameBits(a.log_std[0], b.log_std[0]) && SameBits(a.log_std[1], b.log_std[1]);
 }
 
 TEST(PolicyTest, ForwardMatchesDoublePrecisionReference) {
@@ -328,6 +334,7 @@ TEST(PolicyTest, RepeatedForwardIsBitIdentical) {
   core::Rng rng(32);
   const auto obs = RandomVector(rng, 73, -2.0, 2.0);
   const PolicyOutput first = policy.Forward(obs.data());
+  // NOLINTNEXTLINE(performance-unnecessary-copy-initialization): the copy is under test
   const Policy copy = policy;
   // a misaligned copy of the input must not change the result
   std::vector<float> shifted(80, 0.0F);
@@ -344,7 +351,7 @@ TEST(PolicyTest, RepeatedForwardIsBitIdentical) {
   float b[2];
   policy.Act(obs.data(), a);
   policy.Act(shifted.data() + 1, b);
-  EXPECT_EQ(std::memcmp(a, b, sizeof(a)), 0);
+  EXPECT_TRUE(SameBits(a[0], b[0]) && SameBits(a[1], b[1]));
 }
 
 }  // namespace
