@@ -48,7 +48,7 @@ elif [ "$failed" -gt 0 ]; then
 fi
 checks=$(printf '%s' "$findings" | grep -oE '\[[a-z0-9.,-]+\]$' |
   sed 's/,-warnings-as-errors//; s/[][]//g' | sort | uniq -c | sort -rn |
-  awk '{printf "%s%s %s", sep, $2, $1; sep=", "}')
+  awk '{printf "%s%s %s", sep, $2, $1; sep=", "}' || true)
 echo "tidy: ${#files[@]} files, $count findings${checks:+ ($checks)}, $failed files not clean," \
   "$(($(date +%s) - start)) s"
 [ "$count" -eq 0 ] && [ "$failed" -eq 0 ]
