@@ -34,8 +34,11 @@ if(DCADA_NATIVE)
   target_compile_options(dcada_options INTERFACE -march=native)
 endif()
 if(DCADA_SANITIZE)
-  target_compile_options(dcada_options INTERFACE -fsanitize=${DCADA_SANITIZE} -fno-omit-frame-pointer)
-  target_link_options(dcada_options INTERFACE -fsanitize=${DCADA_SANITIZE})
+  # -fno-sanitize-recover=all: a UBSan finding aborts the test instead of only printing
+  target_compile_options(dcada_options INTERFACE -fsanitize=${DCADA_SANITIZE}
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(dcada_options INTERFACE -fsanitize=${DCADA_SANITIZE}
+                      -fno-sanitize-recover=all)
 endif()
 target_compile_definitions(dcada_options INTERFACE EIGEN_MPL2_ONLY)
 
