@@ -19,6 +19,7 @@ constexpr int kNoMatplotlib = 3;  // the plot scripts' exit status without matpl
 // runs argv[0] (looked up on PATH) and waits; its exit status, or 127 when it cannot start
 int Spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;

@@ -91,6 +91,7 @@ int RunReport(const ReportOptions& opts, std::ostream& out) {
   std::set<std::uint64_t> budgets;
   for (const sweep::RunRecord& r : set.runs) budgets.insert(r.budget);
   std::vector<std::string> budget_names;
+  budget_names.reserve(budgets.size());
   for (const std::uint64_t b : budgets) budget_names.push_back(std::to_string(b));
   if (budgets.size() > 1) {
     spdlog::warn("report: the runs have different budgets ({}); the tables mix them",
@@ -132,7 +133,7 @@ int RunReport(const ReportOptions& opts, std::ostream& out) {
   preamble.push_back(std::move(sources));
   const std::vector<std::string> sweeps = SweepNames(dirs);
   if (!sweeps.empty()) preamble.push_back("Sweeps: " + Join(sweeps) + ".");
-  preamble.push_back(
+  preamble.emplace_back(
       "Each cell aggregates one value per run (seed): the run's mean over its counted nominal "
       "episodes. ± is the sample standard deviation over seeds. Every table is also a CSV file "
       "in this directory (six decimals).");

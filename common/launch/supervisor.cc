@@ -122,6 +122,7 @@ std::size_t Supervisor::Start(const ChildSpec& spec) {
   // argv as C strings, built before fork: the child must not allocate
   std::vector<char*> argv;
   std::vector<std::string> args = spec.argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 

@@ -97,6 +97,7 @@ std::int64_t Checker::IntIn(std::string_view field, const std::vector<std::int64
   const std::int64_t v = message_->GetReflection()->GetInt32(*message_, Field(field));
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     std::vector<std::string> names;
+    names.reserve(allowed.size());
     for (const std::int64_t a : allowed) names.push_back(std::to_string(a));
     Fail(field, std::to_string(v) + " is not allowed; allowed: " + JoinNames(names));
   }
