@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -63,7 +64,7 @@ bool Finished(const fs::path& dir, const std::string& experiment_text, bool capt
 }
 
 std::string Duration(double s) {
-  const auto total = static_cast<long long>(s + 0.5);
+  const long long total = std::llround(s);
   if (total < 60) return std::to_string(total) + " s";
   return std::to_string(total / 60) + " min " + std::to_string(total % 60) + " s";
 }
