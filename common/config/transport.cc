@@ -14,7 +14,6 @@ namespace dcada::config {
 namespace {
 
 using internal::Checker;
-using internal::Presence;
 using R = internal::RealRange;
 
 constexpr std::string_view kQosPath = "configs/transport/qos.pbtxt";

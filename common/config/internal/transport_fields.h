@@ -7,10 +7,11 @@
 
 namespace dcada::config::internal {
 
-// every field of a merged TransportConfig present and valid; the QoS names resolved
-TransportParams ResolveTransport(const Checker& transport);
+// every field of a merged TransportConfig (checked by c) present and valid; the QoS names
+// resolved
+TransportParams ResolveTransport(const Checker& c);
 
 // the names and values (profiles by name), so that resolving it again gives the same params
-schema::TransportConfig TransportToProto(const TransportParams& transport);
+schema::TransportConfig TransportToProto(const TransportParams& t);
 
 }  // namespace dcada::config::internal
