@@ -37,7 +37,9 @@ StopSignal::StopSignal() {
 
 StopSignal::~StopSignal() {
   closing_.store(true);
-  pthread_kill(thread_.native_handle(), SIGTERM);  // blocked there too: sigwait takes it
+  // NOLINTNEXTLINE(bugprone-bad-signal-to-kill-thread): SIGTERM is blocked in every thread and
+  // the signal thread takes it with sigwait, so it only wakes that thread up; nothing terminates
+  pthread_kill(thread_.native_handle(), SIGTERM);
   thread_.join();
   pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
   g_alive.store(false);

@@ -25,6 +25,7 @@ inline const std::string kProposed{config::MethodName(config::Method::kDcada)};
 // runs of one (env, level, method, ablation, stress), ordered by seed
 struct Key {
   std::string env, level, method, ablation, stress;
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 flags the 0 of the synthesized <=>
   auto operator<=>(const Key&) const = default;
 };
 using Group = std::vector<const RunRecord*>;
