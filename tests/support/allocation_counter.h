@@ -13,9 +13,12 @@ inline std::atomic<long> g_allocations{0};
 inline long Allocations() { return g_allocations.load(std::memory_order_relaxed); }
 }  // namespace dcada::test
 
+// NOLINTBEGIN(misc-definitions-in-headers, bugprone-reserved-identifier): this header must
+// define the global allocation functions to replace glibc's (one including source per test
+// executable), and the replacements call glibc's internal entry points __libc_*
 extern "C" {
 void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_calloc(std::size_t nmemb, std::size_t size);
 void* __libc_realloc(void* ptr, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 
@@ -24,9 +27,10 @@ void* malloc(std::size_t size) noexcept {
   return __libc_malloc(size);
 }
 
-void* calloc(std::size_t count, std::size_t size) noexcept {
+// parameter names as in glibc's declarations
+void* calloc(std::size_t nmemb, std::size_t size) noexcept {
   dcada::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
+  return __libc_calloc(nmemb, size);
 }
 
 void* realloc(void* ptr, std::size_t size) noexcept {
@@ -39,12 +43,13 @@ void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
   return __libc_memalign(alignment, size);
 }
 
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+int posix_memalign(void** memptr, std::size_t alignment, std::size_t size) noexcept {
   dcada::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
   void* ptr = __libc_memalign(alignment, size);
   if (ptr == nullptr) return ENOMEM;
-  *out = ptr;
+  *memptr = ptr;
   return 0;
 }
 }
+// NOLINTEND(misc-definitions-in-headers, bugprone-reserved-identifier)
