@@ -53,102 +53,103 @@ constexpr bool AllScalar() {
 // the field types through a structured binding of the counted arity (up to 24 fields)
 template <class T>
 constexpr bool FieldsScalar() {
-  constexpr std::size_t n = FieldCount<T>();
+  constexpr std::size_t kArity = FieldCount<T>();
   T t{};
-  if constexpr (AnyAggregateField<T>(std::make_index_sequence<n>{})) {
-    return false;
-  } else if constexpr (n == 1) {
+  if constexpr (kArity == 0 || kArity > 24 ||
+                AnyAggregateField<T>(std::make_index_sequence<kArity>{})) {
+    return false;  // empty, too many fields to inspect, or a field that is itself an aggregate
+  } else if constexpr (kArity == 1) {
     auto& [f0] = t;
     return AllScalar<decltype(f0)>();
-  } else if constexpr (n == 2) {
+  } else if constexpr (kArity == 2) {
     auto& [f0, f1] = t;
     return AllScalar<decltype(f0), decltype(f1)>();
-  } else if constexpr (n == 3) {
+  } else if constexpr (kArity == 3) {
     auto& [f0, f1, f2] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2)>();
-  } else if constexpr (n == 4) {
+  } else if constexpr (kArity == 4) {
     auto& [f0, f1, f2, f3] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3)>();
-  } else if constexpr (n == 5) {
+  } else if constexpr (kArity == 5) {
     auto& [f0, f1, f2, f3, f4] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4)>();
-  } else if constexpr (n == 6) {
+  } else if constexpr (kArity == 6) {
     auto& [f0, f1, f2, f3, f4, f5] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5)>();
-  } else if constexpr (n == 7) {
+  } else if constexpr (kArity == 7) {
     auto& [f0, f1, f2, f3, f4, f5, f6] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6)>();
-  } else if constexpr (n == 8) {
+  } else if constexpr (kArity == 8) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7)>();
-  } else if constexpr (n == 9) {
+  } else if constexpr (kArity == 9) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8)>();
-  } else if constexpr (n == 10) {
+  } else if constexpr (kArity == 10) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9)>();
-  } else if constexpr (n == 11) {
+  } else if constexpr (kArity == 11) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10)>();
-  } else if constexpr (n == 12) {
+  } else if constexpr (kArity == 12) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11)>();
-  } else if constexpr (n == 13) {
+  } else if constexpr (kArity == 13) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12)>();
-  } else if constexpr (n == 14) {
+  } else if constexpr (kArity == 14) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13)>();
-  } else if constexpr (n == 15) {
+  } else if constexpr (kArity == 15) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14)>();
-  } else if constexpr (n == 16) {
+  } else if constexpr (kArity == 16) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15)>();
-  } else if constexpr (n == 17) {
+  } else if constexpr (kArity == 17) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16)>();
-  } else if constexpr (n == 18) {
+  } else if constexpr (kArity == 18) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17)>();
-  } else if constexpr (n == 19) {
+  } else if constexpr (kArity == 19) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18)>();
-  } else if constexpr (n == 20) {
+  } else if constexpr (kArity == 20) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18,
            f19] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
                      decltype(f5), decltype(f6), decltype(f7), decltype(f8), decltype(f9),
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18), decltype(f19)>();
-  } else if constexpr (n == 21) {
+  } else if constexpr (kArity == 21) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18, f19,
            f20] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
@@ -156,7 +157,7 @@ constexpr bool FieldsScalar() {
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18), decltype(f19),
                      decltype(f20)>();
-  } else if constexpr (n == 22) {
+  } else if constexpr (kArity == 22) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18, f19,
            f20, f21] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
@@ -164,7 +165,7 @@ constexpr bool FieldsScalar() {
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18), decltype(f19),
                      decltype(f20), decltype(f21)>();
-  } else if constexpr (n == 23) {
+  } else if constexpr (kArity == 23) {
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18, f19,
            f20, f21, f22] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
@@ -172,7 +173,8 @@ constexpr bool FieldsScalar() {
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18), decltype(f19),
                      decltype(f20), decltype(f21), decltype(f22)>();
-  } else if constexpr (n == 24) {
+  } else {
+    static_assert(kArity == 24);
     auto& [f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, f12, f13, f14, f15, f16, f17, f18, f19,
            f20, f21, f22, f23] = t;
     return AllScalar<decltype(f0), decltype(f1), decltype(f2), decltype(f3), decltype(f4),
@@ -180,8 +182,6 @@ constexpr bool FieldsScalar() {
                      decltype(f10), decltype(f11), decltype(f12), decltype(f13), decltype(f14),
                      decltype(f15), decltype(f16), decltype(f17), decltype(f18), decltype(f19),
                      decltype(f20), decltype(f21), decltype(f22), decltype(f23)>();
-  } else {
-    return false;  // empty or too many fields to inspect
   }
 }
 
