@@ -4,24 +4,27 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <iostream>
 #include <vector>
 
 #include "common/cli/subcommand.h"
 #include "common/core/build_info.h"
 
-int main(int argc, char** argv) {
-  using namespace dcada::cli;
+namespace {
+
+int Run(int argc, char** argv) {
+  namespace cli = dcada::cli;
   CLI::App app{"dcada: reward-only decentralized sensor adaptation for heterogeneous robot teams"};
   app.require_subcommand(1);
   app.fallthrough();  // global options such as --log-level also work after the subcommand
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "stderr log level: debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  const std::vector<Subcommand> commands = {
-      RegisterDescribe(app), RegisterRollout(app), RegisterPretrain(app),
-      RegisterRun(app),      RegisterLaunch(app),  RegisterSweep(app),
-      RegisterReport(app),   RegisterWire(app),    RegisterQosSweep(app)};
+  const std::vector<cli::Subcommand> commands = {
+      cli::RegisterDescribe(app), cli::RegisterRollout(app), cli::RegisterPretrain(app),
+      cli::RegisterRun(app),      cli::RegisterLaunch(app),  cli::RegisterSweep(app),
+      cli::RegisterReport(app),   cli::RegisterWire(app),    cli::RegisterQosSweep(app)};
 
   CLI11_PARSE(app, argc, argv);
   const std::string command_line = dcada::core::JoinCommandLine(argc, argv);
@@ -32,7 +35,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   try {
-    for (const Subcommand& c : commands) {
+    for (const cli::Subcommand& c : commands) {
       if (c.app->parsed()) return c.run(command_line, std::cout);
     }
   } catch (const std::exception& e) {
@@ -40,4 +43,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 1;
+}
+
+}  // namespace
+
+// a failure outside a command (registering flags, setting up logging) must not escape main
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dcada: fatal: " << e.what() << "\n";
+    return 1;
+  }
 }
