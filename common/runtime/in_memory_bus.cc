@@ -56,11 +56,11 @@ void InMemoryBus::Dispatch(const protocol::Message& message) {
   std::visit(
       [&](const auto& m) {
         using T = std::decay_t<decltype(m)>;
-        constexpr protocol::Channel channel = protocol::ChannelOf<T>();
-        if constexpr (channel == protocol::Channel::kTeam) {
+        constexpr protocol::Channel kChannel = protocol::ChannelOf<T>();
+        if constexpr (kChannel == protocol::Channel::kTeam) {
           ++stats_.team_messages;
           for (robot::RobotAgent* r : robots_) r->Handle(m, &outbox_);
-        } else if constexpr (channel == protocol::Channel::kLogger) {
+        } else if constexpr (kChannel == protocol::Channel::kLogger) {
           ++stats_.logger_messages;
           coordinator_->Handle(m, &outbox_);
         } else if constexpr (std::is_same_v<T, protocol::Observation>) {
