@@ -25,7 +25,7 @@ constexpr std::uint64_t kMaxBudget = 1'000'000'000'000ULL;  // as for experiment
 // a product block with the parse locations of its fields
 struct Block {
   Checker check;
-  const pb::TextFormat::ParseInfoTree* tree;  // null when unknown
+  const pb::TextFormat::ParseInfoTree* tree = nullptr;  // null when unknown
 };
 
 // fails at element j of a repeated field: at the element's own line when the file wrote the

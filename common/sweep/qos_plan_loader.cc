@@ -91,8 +91,9 @@ std::vector<QosVariant> SelectVariants(const QosPlan& plan, std::string_view nam
     const auto it = std::find_if(plan.variants.begin(), plan.variants.end(),
                                  [&](const QosVariant& v) { return v.name == name; });
     if (it == plan.variants.end()) {
-      throw std::invalid_argument("--profiles: unknown profile '" + name + "' in " + plan.source +
-                                  "; allowed: " + all);
+      std::string message = "--profiles: unknown profile '";
+      message.append(name).append("' in ").append(plan.source).append("; allowed: ").append(all);
+      throw std::invalid_argument(message);
     }
     if (std::any_of(chosen.begin(), chosen.end(),
                     [&](const QosVariant& v) { return v.name == name; })) {

@@ -122,7 +122,7 @@ void AddTargetLevel(const Index& ix, Report* report) {
     }
   }
   if (md.rows.empty()) return;
-  section.paragraphs.push_back(
+  section.paragraphs.emplace_back(
       "Mean ± std over the seeds; episodes/run counts the nominal episodes that were not cut "
       "by the budget (DC-Ada spends most of its budget on evaluation rollouts).");
   section.tables.push_back(std::move(md));
@@ -132,7 +132,7 @@ void AddTargetLevel(const Index& ix, Report* report) {
 
 void AddThresholds(const Index& ix, const ReportSettings& settings, Report* report) {
   Section section{"H3 threshold sensitivity (clean)", {}, {}};
-  section.paragraphs.push_back(
+  section.paragraphs.emplace_back(
       "For each run, the share of its counted nominal episodes whose task metric reaches the "
       "threshold (warehouse: delivered ≥ k; search and rescue: rescued ≥ k; mapping: coverage "
       "≥ tau); then mean ± std over the seeds, in %.");

@@ -39,9 +39,9 @@ std::string EmbeddedSource(std::string_view path);
 void OverrideMerge(const pb::Message& src, pb::Message* dst);
 
 template <class M>
-Parsed<M> ParseTextAs(std::string_view text, std::string source) {
+Parsed<M> ParseTextAs(std::string_view text, const std::string& source) {
   Parsed<M> parsed;
-  parsed.source = std::move(source);
+  parsed.source = source;
   ParseText(text, parsed.source, &parsed.message, parsed.tree.get());
   return parsed;
 }
