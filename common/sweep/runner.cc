@@ -184,6 +184,7 @@ ExecuteResult ExecuteSweep(const std::vector<SweepJob>& jobs, const ExecuteOptio
     worker(0);
   } else {
     std::vector<std::thread> threads;
+    threads.reserve(static_cast<std::size_t>(slots));
     for (int s = 0; s < slots; ++s) threads.emplace_back(worker, s);
     for (std::thread& t : threads) t.join();
   }
