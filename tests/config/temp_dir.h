@@ -34,7 +34,7 @@ class TempDir {
 
   // writes text to name inside the directory and returns its path
   std::filesystem::path Write(const std::string& name, const std::string& text) const {
-    const std::filesystem::path file = path_ / name;
+    std::filesystem::path file = path_ / name;
     std::ofstream out(file, std::ios::binary);
     out << text;
     return file;
