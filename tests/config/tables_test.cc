@@ -14,7 +14,6 @@
 namespace dcada::config {
 namespace {
 
-using sim::Circle;
 using sim::EnvKind;
 using sim::SensorSuite;
 

@@ -29,7 +29,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Json = nlohmann::json;
-using namespace test;
+using test::Child;
+using test::Dcada;
+using test::ProcessesMentioning;
+using test::ReadFile;
+using test::RunFlags;
+using test::TempDir;
+using test::TestDomain;
 
 // summary.json without the fields that measure time (and the command-dependent policy path)
 Json Comparable(const fs::path& summary) {
@@ -157,7 +163,7 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
 }
 
 fs::path WriteConfig(const fs::path& dir, const std::string& text) {
-  const fs::path file = dir / "experiment.pbtxt";
+  fs::path file = dir / "experiment.pbtxt";
   std::ofstream(file) << text;
   return file;
 }

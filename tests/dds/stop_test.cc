@@ -21,7 +21,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using namespace test;
+using test::Child;
+using test::CommandLine;
+using test::Dcada;
+using test::ProcessesMentioning;
+using test::ReadFile;
+using test::RunFlags;
+using test::TempDir;
+using test::TestDomain;
 using Json = nlohmann::json;
 using Clock = NodeRunner::Clock;
 

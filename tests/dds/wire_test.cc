@@ -2,7 +2,7 @@
 // samples are refused (the caller counts and drops them)
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <bit>
 
 #include "common/dds/wire.h"
 
@@ -116,7 +116,11 @@ TEST(Wire, ObservationRoundTripsAndBorrowsItsValues) {
   EXPECT_EQ(back.step, 42);
   EXPECT_EQ(back.robot, 3);
   EXPECT_EQ(back.dim, 70);
-  EXPECT_EQ(std::memcmp(back.values.data(), obs.values.data(), sizeof(obs.values)), 0);
+  for (std::size_t i = 0; i < obs.values.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(back.values[i]),
+              std::bit_cast<std::uint32_t>(obs.values[i]))
+        << i;
+  }
 }
 
 TEST(Wire, TooLongObservationIsMalformed) {

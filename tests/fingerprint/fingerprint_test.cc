@@ -76,6 +76,7 @@ int RunDcada(const Line& l, const fs::path& dir) {
     std::FILE* f = std::freopen(log.c_str(), "w", stderr);
     if (f == nullptr || dup2(fileno(stderr), STDOUT_FILENO) < 0) _exit(127);
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     execv(argv[0], argv.data());

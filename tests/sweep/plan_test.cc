@@ -42,6 +42,7 @@ TEST(SweepPlanTest, ParsesProductsWithDefaults) {
   // the last dimension varies fastest, products in order
   const std::vector<RunSpec> runs = ExpandPlan(plan);
   std::vector<std::string> ids;
+  ids.reserve(runs.size());
   for (const RunSpec& r : runs) ids.push_back(r.Id());
   EXPECT_EQ(ids, (std::vector<std::string>{
                      "mapping/H1/shared/clean/seed4", "mapping/H1/shared/clean/seed2",
