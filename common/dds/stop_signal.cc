@@ -37,9 +37,9 @@ StopSignal::StopSignal() {
 
 StopSignal::~StopSignal() {
   closing_.store(true);
-  // NOLINTNEXTLINE(bugprone-bad-signal-to-kill-thread): SIGTERM is blocked in every thread and
-  // the signal thread takes it with sigwait, so it only wakes that thread up; nothing terminates
-  pthread_kill(thread_.native_handle(), SIGTERM);
+  // SIGTERM is blocked in every thread and the signal thread takes it with sigwait, so it only
+  // wakes that thread up; nothing terminates (the check below does not know sigwait)
+  pthread_kill(thread_.native_handle(), SIGTERM);  // NOLINT(bugprone-bad-signal-to-kill-thread)
   thread_.join();
   pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
   g_alive.store(false);
