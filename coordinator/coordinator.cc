@@ -8,6 +8,9 @@
 #include "common/core/rng.h"
 
 namespace dcada::coord {
+
+static_assert(config::kMaxBatch == protocol::kMaxBatch);
+
 namespace {
 
 constexpr std::uint64_t kDecisionTag = 0x44454349ULL;  // "DECI"
@@ -27,6 +30,7 @@ CoordinatorConfig CoordinatorConfig::From(const config::Experiment& experiment) 
   c.budget = experiment.budget;
   c.horizon = experiment.env.common.horizon;
   c.method = experiment.method;
+  c.max_batch = experiment.max_batch;
   return c;
 }
 
@@ -42,7 +46,8 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
       interval_(std::max(config.method.update_interval, 1)),
       candidates_(config.method.candidates),
       eval_seeds_(std::max(config.method.eval_seeds, 1)),
-      gamma_(config.method.gamma > 0.0 ? config.method.gamma : 1.0) {
+      gamma_(config.method.gamma > 0.0 ? config.method.gamma : 1.0),
+      max_batch_(config.max_batch) {
   const config::MethodParams& m = config.method;
   if (config.horizon < 1) Invalid(m.kind, "horizon must be at least 1");
   switch (m.kind) {
@@ -69,6 +74,13 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
     if (!(m.short_rollout_fraction > 0.0)) Invalid(m.kind, "short_rollout_fraction must be > 0");
     tc_ = ShortRolloutSteps(config.horizon, m.short_rollout_fraction);
   }
+  if (max_batch_ < 1 || max_batch_ > protocol::kMaxBatch) {
+    Invalid(m.kind, "max_batch must be in [1, 16]");
+  }
+  // observation statistics learn from every step, and a gradient rollout's update changes the
+  // next rollout's transform: these methods run one rollout at a time
+  if (m.normalize_obs || schedule_ == Schedule::kLocalFt) max_batch_ = 1;
+  batch_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
 }
 
 void Coordinator::Start(protocol::Outbox* out) {
@@ -78,38 +90,51 @@ void Coordinator::Start(protocol::Outbox* out) {
   if (config_.budget == 0) {
     Finish(out);
   } else {
-    LaunchNominal(out);
+    PlanBatch(out);
   }
 }
 
 void Coordinator::Handle(const protocol::RolloutReport& report, protocol::Outbox* out) {
-  if (finished_ || !pending_active_ || report.rollout_id != pending_.rollout_id) {
+  // a report of the batch in flight, once
+  const std::uint32_t first = batch_.empty() ? 0 : batch_.front().rollout_id;
+  const std::uint32_t index = report.rollout_id - first;
+  if (finished_ || batch_.empty() || report.rollout_id < first || index >= batch_.size() ||
+      batch_[index].reported) {
     ++stats_.dropped_unexpected;
     return;
   }
+  Pending& p = batch_[index];
   // a rollout runs at least one step and stops early only when its episode ended
-  if (report.steps < 1 || report.steps > pending_.max_steps ||
-      (report.steps < pending_.max_steps && !report.done)) {
+  if (report.steps < 1 || report.steps > p.max_steps ||
+      (report.steps < p.max_steps && !report.done)) {
     ++stats_.dropped_malformed;
     return;
   }
-  pending_active_ = false;
+  p.reported = true;
+  p.report = report;
+  // take the reports in schedule order
+  while (!finished_ && processed_ < batch_.size() && batch_[processed_].reported) {
+    Process(batch_[processed_++], out);
+  }
+  if (!finished_ && processed_ == batch_.size()) PlanBatch(out);
+}
 
+void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
   // log it and charge its steps to its purpose
   RolloutRecord rec;
-  rec.rollout_id = pending_.rollout_id;
-  rec.purpose = pending_.purpose;
-  rec.round = pending_.round;
-  rec.robot = pending_.robot;
-  rec.candidate = pending_.candidate;
-  rec.repeat = pending_.repeat;
-  rec.seed = pending_.seed;
-  rec.max_steps = pending_.max_steps;
-  rec.truncated = !report.done && pending_.max_steps < pending_.length;
-  rec.report = report;
-  const auto steps = static_cast<std::uint64_t>(report.steps);
+  rec.rollout_id = p.rollout_id;
+  rec.purpose = p.purpose;
+  rec.round = p.round;
+  rec.robot = p.robot;
+  rec.candidate = p.candidate;
+  rec.repeat = p.repeat;
+  rec.seed = p.seed;
+  rec.max_steps = p.max_steps;
+  rec.truncated = !p.report.done && p.max_steps < p.length;
+  rec.report = p.report;
+  const auto steps = static_cast<std::uint64_t>(p.report.steps);
   log_.steps_used += steps;
-  switch (pending_.purpose) {
+  switch (p.purpose) {
     case protocol::Purpose::kNominal:
       log_.steps_nominal += steps;
       rec.episode = static_cast<std::int64_t>(log_.nominal_episodes++);
@@ -125,116 +150,181 @@ void Coordinator::Handle(const protocol::RolloutReport& report, protocol::Outbox
       break;
   }
   log_.rollouts.push_back(rec);
+  RolloutRecord& logged = log_.rollouts.back();
 
   // the run ends as soon as the budget is spent
   if (log_.steps_used >= config_.budget) {
     Finish(out);
     return;
   }
-  switch (rec.purpose) {
+  switch (p.purpose) {
     case protocol::Purpose::kNominal:
-      AfterNominal(rec, out);
+      // local fine-tuning with CRN: the due episode's first Tc steps are the gradient
+      // rollout's baseline
+      if (schedule_ == Schedule::kLocalFt && config_.method.crn && Due(log_.nominal_episodes)) {
+        Broadcast(&logged, protocol::ReturnKind::kDiscountedPrefix,
+                  p.report.prefix_discounted_ret, out);
+      }
       return;
     case protocol::Purpose::kBaseline:
     case protocol::Purpose::kCandidate:
-      AfterEvaluation(rec, out);
+      Broadcast(&logged, protocol::ReturnKind::kTotal, p.report.ret, out);
+      return_sums_[static_cast<std::size_t>(p.candidate + 1)] += p.report.ret;
       return;
     case protocol::Purpose::kGradient:
-      Broadcast(&log_.rollouts.back(), protocol::ReturnKind::kDiscounted, rec.report.discounted_ret,
-                out);
-      LaunchNominal(out);
+      Broadcast(&logged, protocol::ReturnKind::kDiscounted, p.report.discounted_ret, out);
       return;
   }
 }
 
-void Coordinator::Launch(const Pending& rollout, std::int32_t prefix_steps, protocol::Outbox* out) {
-  // announce on the team channel, then start the world; the last rollout is cut to the budget
-  pending_ = rollout;
-  pending_.rollout_id = next_rollout_id_++;
-  const std::uint64_t remaining = config_.budget - log_.steps_used;
-  pending_.max_steps = static_cast<std::int32_t>(
-      std::min<std::uint64_t>(static_cast<std::uint64_t>(rollout.length), remaining));
-  pending_active_ = true;
-  protocol::RolloutAnnounce a;
-  a.seq = next_seq_++;
-  a.rollout_id = pending_.rollout_id;
-  a.purpose = pending_.purpose;
-  a.robot = pending_.robot;
-  a.candidate = pending_.candidate;
-  a.round = pending_.round;
-  a.repeat = pending_.repeat;
-  out->emplace_back(a);
-  ++log_.team_messages;
-  protocol::RolloutStart s;
-  s.rollout_id = pending_.rollout_id;
-  s.episode_seed = pending_.seed;
-  s.max_steps = pending_.max_steps;
-  s.prefix_steps = prefix_steps;
-  s.gamma = gamma_;
-  out->emplace_back(s);
+bool Coordinator::Due(std::uint64_t nominal_episodes) const {
+  return schedule_ != Schedule::kNominalOnly &&
+         nominal_episodes % static_cast<std::uint64_t>(interval_) == 0;
 }
 
-void Coordinator::LaunchNominal(protocol::Outbox* out) {
+Coordinator::Pending Coordinator::NextRollout() const {
   Pending p;
-  p.purpose = protocol::Purpose::kNominal;
-  p.round = static_cast<std::uint32_t>(log_.nominal_episodes);
-  p.seed = core::EpisodeSeed(config_.run_seed, log_.nominal_episodes);
-  p.length = config_.horizon;
-  // local fine-tuning with CRN: the nominal episode's first Tc steps are the baseline
-  const bool prefix = schedule_ == Schedule::kLocalFt && config_.method.crn;
-  Launch(p, prefix ? tc_ : 0, out);
-}
-
-void Coordinator::AfterNominal(const RolloutRecord& rec, protocol::Outbox* out) {
-  const bool due = log_.nominal_episodes % static_cast<std::uint64_t>(interval_) == 0;
-  if (!due || schedule_ == Schedule::kNominalOnly) {
-    LaunchNominal(out);
-    return;
-  }
-  switch (schedule_) {
-    case Schedule::kDcAda:
-      round_ = static_cast<std::uint32_t>(log_.rounds++);
-      decision_robot_ = 0;
-      StartDecision(out);
-      return;
-    case Schedule::kRandomPerturb:
-      SendEvent(protocol::EventKind::kPerturb, protocol::kNone,
-                static_cast<std::uint32_t>(log_.perturbations++), 0, out);
-      LaunchNominal(out);
-      return;
-    case Schedule::kLocalFt: {
-      // CRN: the gradient rollout replays the nominal episode's seed, and its baseline is that
-      // episode's discounted return over the same first Tc steps
-      Pending p;
-      p.purpose = protocol::Purpose::kGradient;
-      p.round = static_cast<std::uint32_t>(rec.episode);
+  switch (next_) {
+    case Next::kNominal:
+      p.purpose = protocol::Purpose::kNominal;
+      p.round = static_cast<std::uint32_t>(planned_nominal_);
+      p.seed = core::EpisodeSeed(config_.run_seed, planned_nominal_);
+      p.length = config_.horizon;
+      // local fine-tuning with CRN: the nominal episode's first Tc steps are the baseline
+      if (schedule_ == Schedule::kLocalFt && config_.method.crn) p.prefix_steps = tc_;
+      break;
+    case Next::kEvaluation: {
+      // slots: S baseline rollouts, then S per candidate
+      const std::int32_t candidate = eval_slot_ / eval_seeds_ - 1;
+      p.purpose = candidate < 0 ? protocol::Purpose::kBaseline : protocol::Purpose::kCandidate;
+      p.robot = decision_robot_;
+      p.candidate = candidate;
+      p.repeat = static_cast<std::uint32_t>(eval_slot_ % eval_seeds_);
       p.length = tc_;
-      if (config_.method.crn) {
-        Broadcast(&log_.rollouts.back(), protocol::ReturnKind::kDiscountedPrefix,
-                  rec.report.prefix_discounted_ret, out);
-        p.seed = rec.seed;
-      } else {
-        p.seed = core::DeriveSeed(config_.run_seed, kGradientTag,
-                                  static_cast<std::uint64_t>(rec.episode));
-      }
-      Launch(p, 0, out);
-      return;
+      break;
     }
-    case Schedule::kNominalOnly:
+    case Next::kGradient: {
+      // CRN: the gradient rollout replays the last nominal episode's seed (its baseline is that
+      // episode's discounted return over the same first Tc steps)
+      const std::uint64_t episode = planned_nominal_ - 1;
+      p.purpose = protocol::Purpose::kGradient;
+      p.round = static_cast<std::uint32_t>(episode);
+      p.length = tc_;
+      p.seed = config_.method.crn ? core::EpisodeSeed(config_.run_seed, episode)
+                                  : core::DeriveSeed(config_.run_seed, kGradientTag, episode);
+      break;
+    }
+    case Next::kDecide:
+    case Next::kPerturb:
       break;
   }
-  LaunchNominal(out);
+  return p;
+}
+
+void Coordinator::PlanBatch(protocol::Outbox* out) {
+  // what the schedule does between batches (it needed the results of the last one)
+  if (next_ == Next::kDecide) Decide(out);
+  if (next_ == Next::kPerturb) {
+    SendEvent(protocol::EventKind::kPerturb, protocol::kNone,
+              static_cast<std::uint32_t>(log_.perturbations++), 0, out);
+    next_ = Next::kNominal;
+  }
+  // then the rollouts that follow, while they are independent, fit the budget and the batch
+  batch_.clear();
+  processed_ = 0;
+  const std::uint64_t remaining = config_.budget - log_.steps_used;
+  std::uint64_t planned = 0;
+  bool more = true;
+  while (more && batch_.size() < static_cast<std::size_t>(max_batch_)) {
+    Pending p = NextRollout();
+    const auto length = static_cast<std::uint64_t>(p.length);
+    const bool fits = planned + length <= remaining;
+    // only the first rollout of a batch may be cut to the budget (the run's last rollout)
+    if (!fits && !batch_.empty()) break;
+    if (next_ == Next::kEvaluation) {
+      if (!decision_started_) StartDecision(out);
+      p.round = round_;
+      p.seed = EvaluationSeed(p.candidate, p.repeat);
+    }
+    p.rollout_id = next_rollout_id_++;
+    p.max_steps = static_cast<std::int32_t>(std::min(length, remaining - planned));
+    planned += static_cast<std::uint64_t>(p.max_steps);
+    protocol::RolloutAnnounce a;
+    a.seq = next_seq_++;
+    a.rollout_id = p.rollout_id;
+    a.purpose = p.purpose;
+    a.robot = p.robot;
+    a.candidate = p.candidate;
+    a.round = p.round;
+    a.repeat = p.repeat;
+    out->emplace_back(a);
+    ++log_.team_messages;
+    batch_.push_back(p);
+    Advance();
+    // a rollout after a transform change (a decision, a perturbation, a gradient update)
+    // belongs to the next batch
+    more = fits && p.purpose != protocol::Purpose::kGradient &&
+           (next_ == Next::kNominal || next_ == Next::kEvaluation);
+  }
+  const auto size = static_cast<std::int32_t>(batch_.size());
+  const std::uint32_t batch_id = next_batch_id_++;
+  for (const Pending& p : batch_) {
+    protocol::RolloutStart st;
+    st.rollout_id = p.rollout_id;
+    st.episode_seed = p.seed;
+    st.max_steps = p.max_steps;
+    st.prefix_steps = p.prefix_steps;
+    st.gamma = gamma_;
+    st.batch_id = batch_id;
+    st.batch_size = size;
+    out->emplace_back(st);
+  }
+}
+
+void Coordinator::Advance() {
+  // the schedule's cursor past the rollout just started
+  switch (next_) {
+    case Next::kNominal:
+      ++planned_nominal_;
+      if (!Due(planned_nominal_)) return;
+      switch (schedule_) {
+        case Schedule::kDcAda:
+          next_ = Next::kEvaluation;
+          decision_started_ = false;
+          decision_robot_ = 0;
+          eval_slot_ = 0;
+          return;
+        case Schedule::kRandomPerturb:
+          next_ = Next::kPerturb;
+          return;
+        case Schedule::kLocalFt:
+          next_ = Next::kGradient;
+          return;
+        case Schedule::kNominalOnly:
+          return;
+      }
+      return;
+    case Next::kEvaluation:
+      if (++eval_slot_ == (candidates_ + 1) * eval_seeds_) next_ = Next::kDecide;
+      return;
+    case Next::kGradient:
+      next_ = Next::kNominal;
+      return;
+    case Next::kDecide:
+    case Next::kPerturb:
+      return;
+  }
 }
 
 void Coordinator::StartDecision(protocol::Outbox* out) {
+  round_ = decision_robot_ == 0 ? static_cast<std::uint32_t>(log_.rounds++) : round_;
+  decision_started_ = true;
   DecisionRecord d;
   d.round = round_;
   d.robot = decision_robot_;
   log_.decisions.push_back(d);
   return_sums_.assign(static_cast<std::size_t>(candidates_ + 1), 0.0);
-  eval_slot_ = 0;
   SendEvent(protocol::EventKind::kDecisionStart, decision_robot_, round_, candidates_, out);
-  LaunchEvaluation(out);
 }
 
 std::uint64_t Coordinator::EvaluationSeed(std::int32_t candidate, std::uint32_t repeat) const {
@@ -244,30 +334,6 @@ std::uint64_t Coordinator::EvaluationSeed(std::int32_t candidate, std::uint32_t 
                                                        static_cast<std::uint64_t>(decision_robot_));
   if (config_.method.crn) return core::DeriveSeed(decision_seed, repeat);
   return core::DeriveSeed(decision_seed, repeat, static_cast<std::uint64_t>(candidate + 2));
-}
-
-void Coordinator::LaunchEvaluation(protocol::Outbox* out) {
-  // slots: S baseline rollouts, then S per candidate
-  const std::int32_t candidate = eval_slot_ / eval_seeds_ - 1;
-  Pending p;
-  p.purpose = candidate < 0 ? protocol::Purpose::kBaseline : protocol::Purpose::kCandidate;
-  p.robot = decision_robot_;
-  p.candidate = candidate;
-  p.round = round_;
-  p.repeat = static_cast<std::uint32_t>(eval_slot_ % eval_seeds_);
-  p.seed = EvaluationSeed(candidate, p.repeat);
-  p.length = tc_;
-  Launch(p, 0, out);
-}
-
-void Coordinator::AfterEvaluation(const RolloutRecord& rec, protocol::Outbox* out) {
-  Broadcast(&log_.rollouts.back(), protocol::ReturnKind::kTotal, rec.report.ret, out);
-  return_sums_[static_cast<std::size_t>(rec.candidate + 1)] += rec.report.ret;
-  if (++eval_slot_ < (candidates_ + 1) * eval_seeds_) {
-    LaunchEvaluation(out);
-  } else {
-    Decide(out);
-  }
 }
 
 void Coordinator::Decide(protocol::Outbox* out) {
@@ -297,11 +363,13 @@ void Coordinator::Decide(protocol::Outbox* out) {
   r.accepted = d.accepted;
   out->emplace_back(r);
   ++log_.team_messages;
-  // coordinate-wise: the next robot, or back to nominal episodes
+  // coordinate-wise: the next robot's decision, or back to nominal episodes
+  decision_started_ = false;
+  eval_slot_ = 0;
   if (++decision_robot_ < protocol::kNumRobots) {
-    StartDecision(out);
+    next_ = Next::kEvaluation;
   } else {
-    LaunchNominal(out);
+    next_ = Next::kNominal;
   }
 }
 

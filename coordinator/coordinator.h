@@ -16,6 +16,9 @@ struct CoordinatorConfig {
   std::uint64_t budget = 0;  ///< joint environment steps
   int horizon = 0;           ///< T
   config::MethodParams method;
+  /// The most rollouts of one batch (1: one rollout at a time). Methods whose robots change
+  /// state within a rollout (obs_norm, local_ft) always run one at a time.
+  int max_batch = 1;
 
   static CoordinatorConfig From(const config::Experiment& experiment);
 };
@@ -32,7 +35,14 @@ int ShortRolloutSteps(int horizon, double fraction);
 
 /// The coordinator as a message-driven state machine (no I/O, no clock, no threads). It owns
 /// the schedule (nominal episodes, adaptation rounds, which robot and candidate each rollout is
-/// for, episode seeds), the budget and the accept/reject decision. It receives nothing but
+/// for, episode seeds), the budget and the accept/reject decision.
+///
+/// Rollouts run in batches: consecutive rollouts of the sequential schedule that need nothing of
+/// each other's results (no transform changes between them) are started together, up to
+/// max_batch, and only while all of them fit the remaining budget at full length, so every
+/// rollout runs exactly as it would one at a time. Reports are taken in schedule order, so the
+/// log, the budget accounting, the broadcast returns and the decisions are those of the
+/// sequential schedule whatever the batch size. It receives nothing but
 /// RolloutReports (scalars): every other message type is rejected at compile time, so it can
 /// never see an observation, an action, a parameter vector or a gradient. It sends team
 /// messages (announcements, scalar returns, decisions, events) and RolloutStarts.
@@ -59,6 +69,9 @@ class Coordinator {
 
  private:
   enum class Schedule { kNominalOnly, kDcAda, kRandomPerturb, kLocalFt };
+  /// What the schedule does next: a nominal episode, an evaluation rollout of the current
+  /// decision, a gradient rollout, or (between batches) the decision or the perturbation.
+  enum class Next { kNominal, kEvaluation, kGradient, kDecide, kPerturb };
 
   struct Pending {
     std::uint32_t rollout_id = 0;
@@ -68,16 +81,18 @@ class Coordinator {
     std::uint32_t round = 0;
     std::uint32_t repeat = 0;
     std::uint64_t seed = 0;
-    std::int32_t length = 0;     ///< the rollout's nominal length (T or Tc)
-    std::int32_t max_steps = 0;  ///< its length cut to the remaining budget
+    std::int32_t length = 0;        ///< the rollout's nominal length (T or Tc)
+    std::int32_t max_steps = 0;     ///< its length cut to the remaining budget
+    std::int32_t prefix_steps = 0;  ///< the report's discounted prefix (0: none)
+    bool reported = false;
+    protocol::RolloutReport report;
   };
 
-  void Launch(const Pending& rollout, std::int32_t prefix_steps, protocol::Outbox* out);
-  void LaunchNominal(protocol::Outbox* out);
-  void AfterNominal(const RolloutRecord& rec, protocol::Outbox* out);
+  void PlanBatch(protocol::Outbox* out);
+  Pending NextRollout() const;
+  void Advance();
+  void Process(const Pending& rollout, protocol::Outbox* out);
   void StartDecision(protocol::Outbox* out);
-  void LaunchEvaluation(protocol::Outbox* out);
-  void AfterEvaluation(const RolloutRecord& rec, protocol::Outbox* out);
   void Decide(protocol::Outbox* out);
   void Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
                  protocol::Outbox* out);
@@ -85,6 +100,7 @@ class Coordinator {
                  std::int32_t count, protocol::Outbox* out);
   void Finish(protocol::Outbox* out);
   std::uint64_t EvaluationSeed(std::int32_t candidate, std::uint32_t repeat) const;
+  bool Due(std::uint64_t nominal_episodes) const;
 
   CoordinatorConfig config_;
   Schedule schedule_;
@@ -93,16 +109,23 @@ class Coordinator {
   int candidates_;  // M
   int eval_seeds_;  // S
   double gamma_;
+  int max_batch_;
   bool started_ = false;
   bool finished_ = false;
-  bool pending_active_ = false;
-  Pending pending_;
+  // the batch in flight, in schedule order; batch_[processed_] is the next report to take
+  std::vector<Pending> batch_;
+  std::size_t processed_ = 0;
+  std::uint32_t next_batch_id_ = 0;
   std::uint32_t next_rollout_id_ = 0;
   std::uint32_t next_seq_ = 0;
+  // the schedule's cursor: what comes after the rollouts already started
+  Next next_ = Next::kNominal;
+  std::uint64_t planned_nominal_ = 0;  // nominal episodes started
   // the current DC-Ada decision
+  bool decision_started_ = false;
   std::uint32_t round_ = 0;
   std::int32_t decision_robot_ = 0;
-  int eval_slot_ = 0;                // (candidate + 1) * S + repeat
+  int eval_slot_ = 0;                // (candidate + 1) * S + repeat of the next evaluation
   std::vector<double> return_sums_;  // per candidate + 1 (0: baseline)
   RunLog log_;
   CoordinatorStats stats_;

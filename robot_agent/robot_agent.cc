@@ -29,7 +29,8 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
       sigma_(static_cast<float>(config.method.sigma)),
       step_(static_cast<float>(config.method.alpha * config.method.sigma)),
       transform_(policy.arch().obs_dim),
-      candidate_(policy.arch().obs_dim),
+      candidate_(static_cast<std::size_t>(std::max(candidates_, 0)),
+                 nn::Transform(policy.arch().obs_dim)),
       normalizer_(policy.arch().obs_dim),
       perturb_rng_(config.run_seed, core::Stream::kPerturb,
                    static_cast<std::uint64_t>(config.robot)),
@@ -44,6 +45,8 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
   if (policy.arch().obs_dim > protocol::kMaxObsDim) {
     throw std::invalid_argument("policy obs_dim exceeds protocol::kMaxObsDim");
   }
+  // the announced rollouts of the running batch and of the next one
+  bound_.reserve(2 * static_cast<std::size_t>(protocol::kMaxBatch));
   const Eigen::Index p = transform_.num_params();
   noise_ = Eigen::MatrixXf::Zero(p, std::max(candidates_, 0));
   scratch_noise_ = Eigen::VectorXf::Zero(p);
@@ -75,58 +78,95 @@ void RobotAgent::Handle(const protocol::Observation& obs, protocol::Outbox* out)
     ++stats_.dropped_idle;
     return;
   }
-  if (obs.dim != policy_.arch().obs_dim) {
+  if (obs.dim != policy_.arch().obs_dim || obs.rows < 1 || obs.rows > protocol::kMaxBatch) {
     ++stats_.dropped_malformed;
     return;
   }
-  // an observation of a rollout not yet announced waits for its announcement
-  if (!has_rollout_ || obs.rollout_id > rollout_id_) {
-    if (deferred_) ++stats_.dropped_stale;
-    deferred_ = obs;
-    ++stats_.observations_deferred;
+  Receive(obs, /*retry=*/false, out);
+}
+
+const RobotAgent::Binding* RobotAgent::Find(std::uint32_t rollout_id) const {
+  for (const Binding& b : bound_) {
+    if (b.rollout_id == rollout_id) return &b;
+  }
+  return nullptr;
+}
+
+void RobotAgent::Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out) {
+  if (has_batch_ &&
+      (obs.batch_id < batch_id_ || (obs.batch_id == batch_id_ && obs.step < next_step_))) {
+    ++stats_.dropped_stale;
     return;
   }
-  if (obs.rollout_id < rollout_id_ || obs.step < next_step_) {
-    ++stats_.dropped_stale;
+  // every row's rollout must be announced: a newer one waits for its announcement, an older one
+  // (no longer bound) is stale
+  for (int k = 0; k < obs.rows; ++k) {
+    const std::uint32_t id = obs.rollout_id[static_cast<std::size_t>(k)];
+    if (Find(id) != nullptr) continue;
+    if (!newest_announced_ || id > *newest_announced_) {
+      if (!retry) {
+        if (deferred_) ++stats_.dropped_stale;  // only the newest early observation waits
+        ++stats_.observations_deferred;
+      }
+      deferred_ = obs;
+    } else {
+      ++stats_.dropped_stale;
+    }
     return;
   }
   Act(obs, out);
 }
 
 void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
-  // own observation -> (normalise) -> g_phi -> frozen policy
-  std::copy(obs.values.begin(), obs.values.begin() + obs.dim, input_.begin());
-  if (config_.method.normalize_obs) {
-    // statistics learn from nominal episodes only, so all rollouts of a decision (or a gradient
-    // rollout and its CRN baseline) see the same normalisation
-    if (purpose_ == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
-    normalizer_.Normalize(input_.data());
-  }
-  const float* x = input_.data();
-  if (uses_transform_) {
-    active_->Apply(x, hat_.data());
-    x = hat_.data();
+  if (!has_batch_ || obs.batch_id != batch_id_) {
+    // a new batch: the rollouts before its first row are over
+    has_batch_ = true;
+    batch_id_ = obs.batch_id;
+    next_step_ = 0;
+    const std::uint32_t first = obs.rollout_id[0];
+    std::erase_if(bound_, [&](const Binding& b) { return b.rollout_id < first; });
   }
   protocol::Action& action =
       std::get<protocol::Action>(out->emplace_back(std::in_place_type<protocol::Action>));
-  action.rollout_id = rollout_id_;
+  action.batch_id = obs.batch_id;
   action.step = obs.step;
   action.robot = config_.robot;
-  if (purpose_ == protocol::Purpose::kGradient && tuner_ != nullptr) {
-    // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
-    const nn::PolicyOutput po = policy_.Forward(x);
-    const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
-    tuner_->Record(input_.data(), s.u);
-    action.a[0] = s.action[0];
-    action.a[1] = s.action[1];
-  } else {
-    policy_.Act(x, action.a.data());
+  action.rows = obs.rows;
+  for (int k = 0; k < obs.rows; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const Binding& b = *Find(obs.rollout_id[uk]);
+    action.rollout_id[uk] = b.rollout_id;
+    float* a = action.a.data() + 2 * uk;
+    // own observation -> (normalise) -> g_phi -> frozen policy
+    const float* row = obs.row(k);
+    std::copy(row, row + obs.dim, input_.begin());
+    if (config_.method.normalize_obs) {
+      // statistics learn from nominal episodes only, so all rollouts of a decision (or a
+      // gradient rollout and its CRN baseline) see the same normalisation
+      if (b.purpose == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
+      normalizer_.Normalize(input_.data());
+    }
+    const float* x = input_.data();
+    if (uses_transform_) {
+      b.transform->Apply(x, hat_.data());
+      x = hat_.data();
+    }
+    if (b.purpose == protocol::Purpose::kGradient && tuner_ != nullptr) {
+      // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
+      const nn::PolicyOutput po = policy_.Forward(x);
+      const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
+      tuner_->Record(input_.data(), s.u);
+      a[0] = s.action[0];
+      a[1] = s.action[1];
+    } else {
+      policy_.Act(x, a);
+    }
+    ++stats_.actions_sent;
   }
   // a later step than expected: the observations between were lost (a best-effort world
   // channel); the simulator has applied its fallback for them
   stats_.steps_skipped += static_cast<std::uint64_t>(obs.step - next_step_);
   next_step_ = obs.step + 1;
-  ++stats_.actions_sent;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -187,17 +227,21 @@ void RobotAgent::Apply(const TeamMessage& msg, protocol::Outbox* out) {
 }
 
 void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* out) {
-  has_rollout_ = true;
-  rollout_id_ = msg.rollout_id;
-  purpose_ = msg.purpose;
-  next_step_ = 0;
-  active_ = &transform_;
+  if (newest_announced_ && msg.rollout_id <= *newest_announced_) {
+    ++stats_.dropped_malformed;  // rollout ids increase
+    return;
+  }
+  Binding b;
+  b.rollout_id = msg.rollout_id;
+  b.purpose = msg.purpose;
+  b.transform = &transform_;
   // the deciding robot evaluates phi + sigma * eps_m; every other robot keeps its phi
   if (msg.purpose == protocol::Purpose::kCandidate && msg.robot == config_.robot) {
     if (deciding_ && msg.candidate >= 0 && msg.candidate < candidates_) {
-      candidate_.mutable_params() = transform_.params();
-      AddScaled(sigma_, noise_.col(msg.candidate), &candidate_.mutable_params());
-      active_ = &candidate_;
+      nn::Transform& c = candidate_[static_cast<std::size_t>(msg.candidate)];
+      c.mutable_params() = transform_.params();
+      AddScaled(sigma_, noise_.col(msg.candidate), &c.mutable_params());
+      b.transform = &c;
     } else {
       ++stats_.dropped_malformed;
     }
@@ -206,17 +250,17 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
     tuner_->Clear();
     gradient_rollout_ = msg.rollout_id;
   }
+  if (bound_.size() == bound_.capacity()) {
+    bound_.erase(bound_.begin());  // more announced rollouts than two batches hold
+    ++stats_.dropped_stale;
+  }
+  bound_.push_back(b);
+  newest_announced_ = msg.rollout_id;
   // an observation that came early
   if (deferred_) {
     const protocol::Observation obs = *deferred_;
     deferred_.reset();
-    if (obs.rollout_id == rollout_id_ && obs.step >= next_step_) {
-      Act(obs, out);
-    } else if (obs.rollout_id > rollout_id_) {
-      deferred_ = obs;
-    } else {
-      ++stats_.dropped_stale;
-    }
+    Receive(obs, /*retry=*/true, out);
   }
 }
 
@@ -286,7 +330,9 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
     case protocol::EventKind::kRunEnd:
       in_run_ = false;
       ended_ = true;
-      has_rollout_ = false;
+      bound_.clear();
+      newest_announced_.reset();
+      has_batch_ = false;
       deferred_.reset();
       held_.clear();
       return;
@@ -299,7 +345,7 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
 void RobotAgent::ResetRun() {
   // every per-run state back to its start: phi = 0, statistics, optimiser, streams
   transform_.mutable_params().setZero();
-  candidate_.mutable_params().setZero();
+  for (nn::Transform& c : candidate_) c.mutable_params().setZero();
   normalizer_.Reset();
   if (tuner_ != nullptr) {
     tuner_->Clear();
@@ -308,9 +354,10 @@ void RobotAgent::ResetRun() {
   const auto r = static_cast<std::uint64_t>(config_.robot);
   perturb_rng_ = core::Rng(config_.run_seed, core::Stream::kPerturb, r);
   action_rng_ = core::Rng(config_.run_seed, core::Stream::kAction, r);
-  has_rollout_ = false;
+  bound_.clear();
+  newest_announced_.reset();
+  has_batch_ = false;
   next_step_ = 0;
-  active_ = &transform_;
   deciding_ = false;
   gradient_rollout_.reset();
   crn_baseline_.reset();

@@ -27,8 +27,8 @@ struct RobotConfig {
 
 /// What a robot agent counted; every dropped message is counted under one reason.
 struct RobotStats {
-  std::uint64_t actions_sent = 0;
-  std::uint64_t observations_deferred = 0;   ///< arrived before their rollout's announcement
+  std::uint64_t actions_sent = 0;            ///< one per world and step
+  std::uint64_t observations_deferred = 0;   ///< arrived before a rollout's announcement
   std::uint64_t team_reordered = 0;          ///< team messages held until their turn (seq)
   std::uint64_t steps_skipped = 0;           ///< steps whose observation never came (lost)
   std::uint64_t dropped_wrong_robot = 0;     ///< an observation addressed to another robot
@@ -48,8 +48,11 @@ struct RobotStats {
 /// fine-tuning state. It maps its own observation to its action, a_i = pi(g_phi_i(o_i)), and
 /// reacts to team messages; it never sees another robot's observation.
 ///
-/// Team messages are applied in `seq` order (early ones wait, repeated ones are dropped); an
-/// observation that arrives before its rollout's announcement waits for it.
+/// Team messages are applied in `seq` order (early ones wait, repeated ones are dropped). Each
+/// announcement binds its rollout to the transform it runs with (phi_i, or phi_i + sigma * eps_m
+/// for the deciding robot's candidate m); an observation carries one row per live world of a
+/// batch, each answered with that rollout's transform. An observation with a row whose rollout
+/// is not yet announced waits for the announcement.
 class RobotAgent {
  public:
   /// Copies the policy. Methods: dcada, random_perturb and local_ft put the transform in front
@@ -85,6 +88,9 @@ class RobotAgent {
   void Apply(const protocol::TeamEvent& msg, protocol::Outbox* out);
 
   void ResetRun();
+  /// Acts on `obs`, or keeps it for later when a row's rollout is not yet announced (`retry`:
+  /// it is the kept one, tried again).
+  void Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out);
   void Act(const protocol::Observation& obs, protocol::Outbox* out);
   void DrawNoise(Eigen::Ref<Eigen::VectorXf> noise);
   void AddScaled(float scale, const Eigen::Ref<const Eigen::VectorXf>& noise, Eigen::VectorXf* phi);
@@ -96,7 +102,7 @@ class RobotAgent {
   float sigma_;
   float step_;  // alpha * sigma
   nn::Transform transform_;
-  nn::Transform candidate_;  // phi + sigma * eps_m during candidate rollouts
+  std::vector<nn::Transform> candidate_;  // phi + sigma * eps_m for candidate m's rollouts
   ObsNormalizer normalizer_;
   std::unique_ptr<LocalFineTuner> tuner_;
   core::Rng perturb_rng_;
@@ -108,12 +114,19 @@ class RobotAgent {
   std::uint32_t next_seq_ = 0;
   std::vector<std::pair<std::uint32_t, TeamMessage>> held_;
 
-  // current rollout
-  bool has_rollout_ = false;
-  std::uint32_t rollout_id_ = 0;
-  protocol::Purpose purpose_ = protocol::Purpose::kNominal;
+  // announced rollouts and the transform each runs with
+  struct Binding {
+    std::uint32_t rollout_id = 0;
+    protocol::Purpose purpose = protocol::Purpose::kNominal;
+    const nn::Transform* transform = nullptr;
+  };
+  const Binding* Find(std::uint32_t rollout_id) const;
+  std::vector<Binding> bound_;  // in announcement (= rollout id) order, capacity kept
+  std::optional<std::uint32_t> newest_announced_;
+  // the current batch
+  bool has_batch_ = false;
+  std::uint32_t batch_id_ = 0;
   std::int32_t next_step_ = 0;
-  const nn::Transform* active_ = nullptr;
   std::optional<protocol::Observation> deferred_;
 
   // current decision: eps_m in column m

@@ -101,8 +101,8 @@ class SimNode : internal::NodeBase {
           break;
         case Due::kRobotTimeout:
           Fail(MissingRobots() + " sent no action for " +
-               std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (rollout " +
-               std::to_string(current_rollout_) + ", step " + std::to_string(sim_.step()) + ")");
+               std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (batch " +
+               std::to_string(current_batch_) + ", step " + std::to_string(sim_.step()) + ")");
           break;
         case Due::kStall:
           Fail("no rollout started for " +
@@ -153,12 +153,12 @@ class SimNode : internal::NodeBase {
       if (const auto* obs = std::get_if<protocol::Observation>(&msg)) {
         if (!stepped) {
           const Clock::time_point now = Clock::now();
-          if (obs->step > 0 && obs->rollout_id == current_rollout_) {
+          if (obs->step > 0 && obs->batch_id == current_batch_) {
             rtt_us_.push_back(static_cast<float>(
                 std::chrono::duration<double, std::micro>(now - deadline_.step_sent()).count()));
           }
           deadline_.StepSent(now);
-          current_rollout_ = obs->rollout_id;
+          current_batch_ = obs->batch_id;
           stepped = true;
         }
         dcada_dds_Observation w{};
@@ -204,7 +204,7 @@ class SimNode : internal::NodeBase {
   simserver::StepDeadline deadline_;
   std::unique_ptr<SampleReader> start_reader_, action_reader_;
   protocol::Outbox out_;
-  std::uint32_t current_rollout_ = 0;
+  std::uint32_t current_batch_ = 0;
   std::vector<float> rtt_us_;
 };
 

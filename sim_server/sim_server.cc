@@ -17,7 +17,8 @@ std::uint64_t SimServerStats::dropped() const {
 
 SimServer::SimServer(const sim::EnvParams& env, const sim::TeamSensors& sensors,
                      const sim::StressParams& stress)
-    : world_(env, sensors, stress) {
+    : world_(env, sensors, stress), slots_(static_cast<std::size_t>(protocol::kMaxBatch)) {
+  live_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
   if (world_.obs_dim() > protocol::kMaxObsDim) {
     std::string msg = "observation dimension ";
     msg.append(std::to_string(world_.obs_dim()))
@@ -27,42 +28,70 @@ SimServer::SimServer(const sim::EnvParams& env, const sim::TeamSensors& sensors,
   }
 }
 
+const sim::WorldState& SimServer::state(int k) const {
+  if (live_.empty()) return slots_.front().state;
+  return slots_[static_cast<std::size_t>(live_.at(static_cast<std::size_t>(k)))].state;
+}
+
 void SimServer::Handle(const protocol::RolloutStart& start, protocol::Outbox* out) {
-  // ids increase: a repeated or older start is stale
-  if (started_any_ && start.rollout_id <= rollout_.rollout_id) {
-    ++stats_.dropped_wrong_rollout;
-    return;
-  }
-  if (start.max_steps < 1 || start.prefix_steps < 0 || !std::isfinite(start.gamma)) {
+  if (start.max_steps < 1 || start.prefix_steps < 0 || !std::isfinite(start.gamma) ||
+      start.batch_size < 1 || start.batch_size > protocol::kMaxBatch) {
     ++stats_.dropped_malformed;
     return;
   }
-  if (active_) ++stats_.preempted;
+  // batch ids do not decrease and rollout ids increase: anything else is stale or repeated
+  const bool newer_batch = !started_any_ || start.batch_id > batch_id_;
+  const bool same_batch = started_any_ && collecting_ && start.batch_id == batch_id_ &&
+                          start.batch_size == batch_size_;
+  if ((!newer_batch && !same_batch) || (started_any_ && start.rollout_id <= last_rollout_)) {
+    ++stats_.dropped_wrong_rollout;
+    return;
+  }
+  if (newer_batch) {
+    // a newer batch preempts whatever was collected or running
+    stats_.preempted += live_.size();
+    live_.clear();
+    collecting_ = true;
+    collected_ = 0;
+    batch_id_ = start.batch_id;
+    batch_size_ = start.batch_size;
+  }
   started_any_ = true;
-  active_ = true;
-  rollout_ = start;
+  last_rollout_ = start.rollout_id;
+  Slot& slot = slots_[static_cast<std::size_t>(collected_++)];
+  slot.start = start;
   ++stats_.rollouts_started;
-  discount_ = 1.0;
-  discounted_ = 0.0;
-  prefix_ = 0.0;
-  world_.Reset(start.episode_seed, &state_);
+  if (collected_ == batch_size_) Begin(out);
+}
+
+void SimServer::Begin(protocol::Outbox* out) {
+  collecting_ = false;
+  t_ = 0;
+  for (int k = 0; k < batch_size_; ++k) {
+    Slot& slot = slots_[static_cast<std::size_t>(k)];
+    slot.discount = 1.0;
+    slot.discounted = 0.0;
+    slot.prefix = 0.0;
+    slot.previous = {};
+    world_.Reset(slot.start.episode_seed, &slot.state);
+    live_.push_back(k);
+  }
   received_.fill(false);
   num_received_ = 0;
-  previous_ = {};
   SendObservations(out);
 }
 
 void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
-  // validate: robot, rollout, step, duplicate, values
+  // validate: robot, batch, step, rows, duplicate, values
   if (action.robot < 0 || action.robot >= sim::kNumRobots) {
     ++stats_.dropped_unknown_robot;
     return;
   }
-  if (!active_ || action.rollout_id != rollout_.rollout_id) {
+  if (live_.empty() || action.batch_id != batch_id_) {
     ++stats_.dropped_wrong_rollout;
     return;
   }
-  if (action.step != state_.t) {
+  if (action.step != t_) {
     ++stats_.dropped_step_mismatch;
     return;
   }
@@ -71,83 +100,113 @@ void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
     ++stats_.dropped_duplicate;
     return;
   }
-  if (!std::isfinite(action.a[0]) || !std::isfinite(action.a[1])) {
-    ++stats_.dropped_malformed;
+  // one action per live world, in the order of the observation's rows
+  bool rows_match = action.rows == live();
+  for (int k = 0; rows_match && k < action.rows; ++k) {
+    const Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k)])];
+    rows_match = action.rollout_id[static_cast<std::size_t>(k)] == slot.start.rollout_id;
+  }
+  if (!rows_match) {
+    ++stats_.dropped_wrong_rollout;
     return;
   }
+  for (int k = 0; k < 2 * action.rows; ++k) {
+    if (!std::isfinite(action.a[static_cast<std::size_t>(k)])) {
+      ++stats_.dropped_malformed;
+      return;
+    }
+  }
   received_[r] = true;
-  actions_[r] = {action.a[0], action.a[1]};
+  for (int k = 0; k < action.rows; ++k) {
+    Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k)])];
+    const auto i = static_cast<std::size_t>(2 * k);
+    slot.actions[r] = {action.a[i], action.a[i + 1]};
+  }
   if (++num_received_ < sim::kNumRobots) return;
   Advance(out);
 }
 
 void SimServer::StepWithFallback(bool hold, protocol::Outbox* out) {
-  if (!active_) return;
+  if (live_.empty()) return;
   for (std::size_t r = 0; r < sim::kNumRobots; ++r) {
     if (received_[r]) continue;
-    actions_[r] = hold ? previous_[r] : sim::Action{};
-    ++stats_.fallback_actions;
+    for (const int k : live_) {
+      Slot& slot = slots_[static_cast<std::size_t>(k)];
+      slot.actions[r] = hold ? slot.previous[r] : sim::Action{};
+      ++stats_.fallback_actions;
+    }
   }
   Advance(out);
 }
 
 void SimServer::Advance(protocol::Outbox* out) {
-  // all four actions of this step: advance the world
-  previous_ = actions_;
-  const sim::StepResult result = world_.Step(actions_, &state_);
-  ++stats_.steps;
-  discounted_ += discount_ * result.reward;
-  discount_ *= rollout_.gamma;
-  if (state_.t == rollout_.prefix_steps) prefix_ = discounted_;
+  // every robot's actions of this step: advance each live world; finished worlds leave
+  std::size_t kept = 0;
+  for (const int k : live_) {
+    Slot& slot = slots_[static_cast<std::size_t>(k)];
+    slot.previous = slot.actions;
+    const sim::StepResult result = world_.Step(slot.actions, &slot.state);
+    ++stats_.steps;
+    slot.discounted += slot.discount * result.reward;
+    slot.discount *= slot.start.gamma;
+    if (slot.state.t == slot.start.prefix_steps) slot.prefix = slot.discounted;
+    if (slot.state.done || slot.state.t >= slot.start.max_steps) {
+      SendReport(slot, out);
+    } else {
+      live_[kept++] = k;
+    }
+  }
+  live_.resize(kept);
+  ++t_;
   received_.fill(false);
   num_received_ = 0;
-  if (state_.done || state_.t >= rollout_.max_steps) {
-    SendReport(out);
-  } else {
-    SendObservations(out);
-  }
+  if (!live_.empty()) SendObservations(out);
 }
 
 void SimServer::SendObservations(protocol::Outbox* out) {
-  // one message per robot, carrying only that robot's observation
+  // one message per robot, carrying only that robot's observation in each live world
   const int dim = world_.obs_dim();
   for (int i = 0; i < sim::kNumRobots; ++i) {
     auto& obs = std::get<protocol::Observation>(
         out->emplace_back(std::in_place_type<protocol::Observation>));
-    obs.rollout_id = rollout_.rollout_id;
-    obs.step = state_.t;
+    obs.batch_id = batch_id_;
+    obs.step = t_;
     obs.robot = i;
     obs.dim = dim;
-    const float* src = world_.Observation(state_, i);
-    std::copy(src, src + dim, obs.values.begin());
+    obs.rows = live();
+    for (int k = 0; k < obs.rows; ++k) {
+      const Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k)])];
+      obs.rollout_id[static_cast<std::size_t>(k)] = slot.start.rollout_id;
+      const float* src = world_.Observation(slot.state, i);
+      std::copy(src, src + dim, obs.row(k));
+    }
   }
 }
 
-void SimServer::SendReport(protocol::Outbox* out) {
-  active_ = false;
+void SimServer::SendReport(const Slot& slot, protocol::Outbox* out) {
   ++stats_.rollouts_reported;
-  // a rollout that ended before prefix_steps reports its whole discounted return
-  if (state_.t < rollout_.prefix_steps) prefix_ = discounted_;
+  const sim::WorldState& state = slot.state;
   auto& rep = std::get<protocol::RolloutReport>(
       out->emplace_back(std::in_place_type<protocol::RolloutReport>));
-  const sim::EpisodeCounters& c = state_.counters;
-  rep.rollout_id = rollout_.rollout_id;
-  rep.episode_seed = rollout_.episode_seed;
-  rep.steps = state_.t;
-  rep.max_steps = rollout_.max_steps;
-  rep.done = state_.done;
-  rep.success = state_.success;
-  rep.ret = state_.episode_return;
-  rep.discounted_ret = discounted_;
-  rep.prefix_discounted_ret = prefix_;
-  rep.progress = world_.Progress(state_);
+  const sim::EpisodeCounters& c = state.counters;
+  rep.rollout_id = slot.start.rollout_id;
+  rep.episode_seed = slot.start.episode_seed;
+  rep.steps = state.t;
+  rep.max_steps = slot.start.max_steps;
+  rep.done = state.done;
+  rep.success = state.success;
+  rep.ret = state.episode_return;
+  rep.discounted_ret = slot.discounted;
+  // a rollout that ended before prefix_steps reports its whole discounted return
+  rep.prefix_discounted_ret = state.t < slot.start.prefix_steps ? slot.discounted : slot.prefix;
+  rep.progress = world_.Progress(state);
   rep.delivered = c.delivered;
   rep.picked_up = c.picked_up;
   rep.collisions = c.collisions;
   rep.found = c.found;
   rep.rescued = c.rescued;
   rep.rejected_moves = c.rejected_moves;
-  rep.explored_cells = state_.grid_explored;
+  rep.explored_cells = state.grid_explored;
   rep.health_rescued = c.health_rescued;
   rep.coverage = c.coverage;
   rep.dropped_messages = static_cast<std::uint32_t>(stats_.dropped());

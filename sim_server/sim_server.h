@@ -22,63 +22,78 @@ struct SimServerStats {
   std::uint64_t dropped_step_mismatch = 0;  ///< an action for another step than the current one
   std::uint64_t dropped_duplicate = 0;      ///< a second action of a robot for the same step
   std::uint64_t dropped_malformed = 0;      ///< a non-finite action or a start with max_steps < 1
-  std::uint64_t preempted = 0;              ///< rollouts abandoned for a newer RolloutStart
-  std::uint64_t fallback_actions = 0;       ///< missing actions replaced by StepWithFallback
+  std::uint64_t preempted = 0;              ///< running worlds abandoned for a newer batch
+  std::uint64_t fallback_actions = 0;       ///< missing actions (robot x world) replaced by StepWithFallback
   std::uint64_t dropped() const;
 };
 
 /// The simulator server as a message-driven state machine (no I/O, no clock, no threads).
-/// It owns the world model and the current rollout's state. On a RolloutStart it resets the
-/// world from the episode seed and sends each robot only its own observation; once it has the
-/// four actions of the current step it steps the world; when the episode ends or max_steps
-/// steps have run it sends a RolloutReport to the coordinator. Unexpected messages are counted
-/// and dropped.
+/// It owns the world model and the worlds of the current batch. Once it has every RolloutStart
+/// of a batch it resets one world per rollout from its episode seed and sends each robot only its
+/// own observations (one row per world); once it has the four robots' actions of the current
+/// step it steps every live world; a world whose episode ended or that has run its max_steps
+/// steps is reported to the coordinator (RolloutReport) and leaves the batch. Unexpected
+/// messages are counted and dropped.
 class SimServer {
  public:
   /// Throws std::invalid_argument when the observation does not fit protocol::kMaxObsDim.
   SimServer(const sim::EnvParams& env, const sim::TeamSensors& sensors,
             const sim::StressParams& stress);
 
-  /// Starts a rollout: ids must increase; a newer id preempts an unfinished rollout.
+  /// One rollout of a batch: batch ids must not decrease and rollout ids must increase; a newer
+  /// batch preempts an unfinished one.
   void Handle(const protocol::RolloutStart& start, protocol::Outbox* out);
-  /// One robot's action for the current step.
+  /// One robot's actions for the current step (one per live world).
   void Handle(const protocol::Action& action, protocol::Outbox* out);
   /// What the transport edge calls when a step's actions did not all arrive in time: each
-  /// missing action becomes zero, or (hold) the robot's previous action of this rollout (zero at
-  /// its first step), and the world steps. Does nothing when no rollout is running.
+  /// missing robot's actions become zero, or (hold) its previous action in each world (zero at
+  /// the world's first step), and the worlds step. Does nothing when no batch is running.
   void StepWithFallback(bool hold, protocol::Outbox* out);
-  /// The step the running rollout waits for (its current t).
-  int step() const { return state_.t; }
-  /// How many of the current step's actions have arrived.
+  /// The step the running batch waits for (its current t; all live worlds share it).
+  int step() const { return t_; }
+  /// How many robots' actions of the current step have arrived.
   int actions_received() const { return num_received_; }
-  /// Whether robot r's action for the current step has arrived.
+  /// Whether robot r's actions for the current step have arrived.
   bool has_action(int r) const { return received_[static_cast<std::size_t>(r)]; }
 
   const sim::World& world() const { return world_; }
-  const sim::WorldState& state() const { return state_; }
-  /// Whether a rollout is running (waiting for actions).
-  bool active() const { return active_; }
+  /// The number of live worlds of the running batch, and world k's state (k < live()).
+  int live() const { return static_cast<int>(live_.size()); }
+  const sim::WorldState& state(int k = 0) const;
+  /// Whether a batch is running (waiting for actions).
+  bool active() const { return !live_.empty(); }
   const SimServerStats& stats() const { return stats_; }
 
  private:
+  /// One rollout of the batch: its start, its world and its running sums.
+  struct Slot {
+    protocol::RolloutStart start;
+    sim::WorldState state;
+    double discount = 1.0;    // gamma^t of the next reward
+    double discounted = 0.0;  // sum_t gamma^t r_t so far
+    double prefix = 0.0;      // discounted return at prefix_steps
+    std::array<sim::Action, sim::kNumRobots> actions{};
+    std::array<sim::Action, sim::kNumRobots> previous{};  // last applied actions of this world
+  };
+
+  void Begin(protocol::Outbox* out);
+  void Advance(protocol::Outbox* out);
   void SendObservations(protocol::Outbox* out);
-  void SendReport(protocol::Outbox* out);
+  void SendReport(const Slot& slot, protocol::Outbox* out);
 
   sim::World world_;
-  sim::WorldState state_;
   SimServerStats stats_;
-  bool active_ = false;
+  std::vector<Slot> slots_;        // kMaxBatch, reused
+  std::vector<int> live_;          // indices into slots_ of the running worlds, in rollout order
+  int collected_ = 0;              // starts of the batch being collected
+  bool collecting_ = false;        // a batch's starts are arriving
   bool started_any_ = false;
-  protocol::RolloutStart rollout_;
-  void Advance(protocol::Outbox* out);
-
-  sim::JointAction actions_{};
-  sim::JointAction previous_{};  // each robot's last applied action of this rollout
+  std::uint32_t batch_id_ = 0;     // the batch being collected or run
+  std::int32_t batch_size_ = 0;
+  std::uint32_t last_rollout_ = 0;  // the newest rollout id accepted
+  int t_ = 0;
   std::array<bool, sim::kNumRobots> received_{};
   int num_received_ = 0;
-  double discount_ = 1.0;    // gamma^t of the next reward
-  double discounted_ = 0.0;  // sum_t gamma^t r_t so far
-  double prefix_ = 0.0;      // discounted return at prefix_steps
 };
 
 }  // namespace dcada::simserver

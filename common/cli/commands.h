@@ -33,6 +33,7 @@ struct RunOptions {
   std::string ablation;                 ///< overrides the method's ablation
   std::optional<std::uint64_t> budget;  ///< joint environment steps
   std::string checkpoint;               ///< overrides the experiment's checkpoint
+  std::optional<int> max_batch;         ///< overrides the experiment's max_batch
   std::string out;                      ///< result directory
   double progress_seconds = 10.0;       ///< seconds between progress lines on stderr (0: none)
   std::string command_line;             ///< recorded in metadata.json

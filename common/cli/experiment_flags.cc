@@ -28,6 +28,9 @@ void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag)
   cmd.add_option("--checkpoint", run->checkpoint,
                  "policy checkpoint that every robot loads (default: the shipped checkpoint of "
                  "the environment, or the policy initialised from --seed when there is none)");
+  cmd.add_option("--max-batch", run->max_batch,
+                 "the most independent rollouts stepped side by side, 1..16 (1: one at a time); "
+                 "results do not depend on it");
 }
 
 std::optional<std::filesystem::path> ExperimentFlags::ConfigPath() const {
@@ -50,6 +53,7 @@ config::Overrides RunOptions::ToOverrides() const {
   if (!ablation.empty()) o.ablation = ablation;
   if (budget) o.budget = *budget;
   if (!checkpoint.empty()) o.checkpoint = checkpoint;
+  if (max_batch) o.max_batch = *max_batch;
   return o;
 }
 

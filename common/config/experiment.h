@@ -12,6 +12,9 @@
 
 namespace dcada::config {
 
+/// The largest max_batch (protocol::kMaxBatch, the capacity of a batched message).
+inline constexpr int kMaxBatch = 16;
+
 /// One fully resolved and validated run configuration.
 struct Experiment {
   sim::EnvParams env;
@@ -23,12 +26,15 @@ struct Experiment {
   std::uint64_t budget = 0;   ///< joint environment steps
   std::string checkpoint;     ///< path of the frozen policy, "{env}" already replaced
   TransportParams transport;  ///< DDS profile and QoS (the distributed runtime only)
+  /// The most independent rollouts stepped side by side (both runtimes); the results do not
+  /// depend on it (docs/PERFORMANCE.md §Batched rollouts).
+  int max_batch = 1;
   bool operator==(const Experiment&) const = default;
 };
 
 /// What command-line flags set; each given value wins over the config files. Errors in these
 /// values name the flag: --env, --level, --stress, --method, --ablation, --seed, --budget,
-/// --checkpoint.
+/// --checkpoint, --max-batch.
 struct Overrides {
   std::optional<std::string> env;
   std::optional<std::string> level;
@@ -38,6 +44,7 @@ struct Overrides {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> budget;
   std::optional<std::string> checkpoint;
+  std::optional<int> max_batch;
   // transport (--transport, --qos, --team-qos, --logger-qos, --action-timeout-ms)
   std::optional<std::string> transport;
   std::optional<std::string> world_qos;

@@ -27,10 +27,30 @@ constexpr bool SameFieldCount(int plain_extra = 0) {
 }
 
 static_assert(SameFieldCount<dcada_dds_RolloutStart, protocol::RolloutStart>());
-// Observation::dim travels as the length of the values sequence
+// Observation::rows and Action::rows travel as the length of the rollout_ids sequence
 static_assert(SameFieldCount<dcada_dds_Observation, protocol::Observation>(1));
-// Action::a (two floats) travels as a0 and a1
-static_assert(SameFieldCount<dcada_dds_Action, protocol::Action>(-1));
+static_assert(SameFieldCount<dcada_dds_Action, protocol::Action>(1));
+static_assert(protocol::kMaxBatch == 16 && protocol::kMaxObsDim == 80);  // the IDL's bounds
+
+// a borrowed sequence over n elements of `data`
+template <class Seq, class T>
+void Borrow(T* data, std::uint32_t n, Seq* seq) {
+  seq->_maximum = n;
+  seq->_length = n;
+  seq->_buffer = data;
+  seq->_release = false;
+}
+
+// the batch's row count: the length of its rollout_ids, in [1, kMaxBatch]
+template <class Seq>
+bool RowsFromWire(const Seq& ids, std::int32_t* rows) {
+  if (ids._length < 1 || ids._length > static_cast<std::uint32_t>(protocol::kMaxBatch)) {
+    return false;
+  }
+  if (ids._buffer == nullptr) return false;
+  *rows = static_cast<std::int32_t>(ids._length);
+  return true;
+}
 static_assert(SameFieldCount<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>());
 static_assert(SameFieldCount<dcada_dds_RolloutReturn, protocol::RolloutReturn>());
 static_assert(SameFieldCount<dcada_dds_DecisionResult, protocol::DecisionResult>());
@@ -45,25 +65,28 @@ void ToWire(const protocol::RolloutStart& m, dcada_dds_RolloutStart* w) {
   w->max_steps = m.max_steps;
   w->prefix_steps = m.prefix_steps;
   w->gamma = m.gamma;
+  w->batch_id = m.batch_id;
+  w->batch_size = m.batch_size;
 }
 
 void ToWire(const protocol::Observation& m, dcada_dds_Observation* w) {
-  w->rollout_id = m.rollout_id;
+  w->batch_id = m.batch_id;
   w->step = m.step;
   w->robot = m.robot;
-  const auto n = static_cast<std::uint32_t>(std::clamp(m.dim, 0, protocol::kMaxObsDim));
-  w->values._maximum = n;
-  w->values._length = n;
-  w->values._buffer = const_cast<float*>(m.values.data());
-  w->values._release = false;
+  w->dim = m.dim;
+  const auto rows = static_cast<std::uint32_t>(std::clamp(m.rows, 0, protocol::kMaxBatch));
+  const auto dim = static_cast<std::uint32_t>(std::clamp(m.dim, 0, protocol::kMaxObsDim));
+  Borrow(const_cast<std::uint32_t*>(m.rollout_id.data()), rows, &w->rollout_ids);
+  Borrow(const_cast<float*>(m.values.data()), rows * dim, &w->values);
 }
 
 void ToWire(const protocol::Action& m, dcada_dds_Action* w) {
-  w->rollout_id = m.rollout_id;
+  w->batch_id = m.batch_id;
   w->step = m.step;
   w->robot = m.robot;
-  w->a0 = m.a[0];
-  w->a1 = m.a[1];
+  const auto rows = static_cast<std::uint32_t>(std::clamp(m.rows, 0, protocol::kMaxBatch));
+  Borrow(const_cast<std::uint32_t*>(m.rollout_id.data()), rows, &w->rollout_ids);
+  Borrow(const_cast<float*>(m.a.data()), 2 * rows, &w->a);
 }
 
 void ToWire(const protocol::RolloutAnnounce& m, dcada_dds_RolloutAnnounce* w) {
@@ -128,26 +151,43 @@ bool FromWire(const dcada_dds_RolloutStart& w, protocol::RolloutStart* m) {
   m->max_steps = w.max_steps;
   m->prefix_steps = w.prefix_steps;
   m->gamma = w.gamma;
+  m->batch_id = w.batch_id;
+  m->batch_size = w.batch_size;
   return true;
 }
 
 bool FromWire(const dcada_dds_Observation& w, protocol::Observation* m) {
-  if (w.values._length > static_cast<std::uint32_t>(protocol::kMaxObsDim)) return false;
-  if (w.values._length > 0 && w.values._buffer == nullptr) return false;
-  m->rollout_id = w.rollout_id;
+  // rows x dim floats, at most 16 rows of at most 80
+  std::int32_t rows = 0;
+  if (!RowsFromWire(w.rollout_ids, &rows)) return false;
+  if (w.dim < 1 || w.dim > protocol::kMaxObsDim) return false;
+  const auto n = static_cast<std::uint32_t>(rows * w.dim);
+  if (w.values._length != n || w.values._buffer == nullptr) return false;
+  m->batch_id = w.batch_id;
   m->step = w.step;
   m->robot = w.robot;
-  m->dim = static_cast<std::int32_t>(w.values._length);
-  std::copy(w.values._buffer, w.values._buffer + w.values._length, m->values.begin());
-  std::fill(m->values.begin() + m->dim, m->values.end(), 0.0F);
+  m->dim = w.dim;
+  m->rows = rows;
+  std::copy(w.rollout_ids._buffer, w.rollout_ids._buffer + rows, m->rollout_id.begin());
+  std::fill(m->rollout_id.begin() + rows, m->rollout_id.end(), 0U);
+  std::copy(w.values._buffer, w.values._buffer + n, m->values.begin());
+  std::fill(m->values.begin() + n, m->values.end(), 0.0F);
   return true;
 }
 
 bool FromWire(const dcada_dds_Action& w, protocol::Action* m) {
-  m->rollout_id = w.rollout_id;
+  std::int32_t rows = 0;
+  if (!RowsFromWire(w.rollout_ids, &rows)) return false;
+  const auto n = static_cast<std::uint32_t>(2 * rows);
+  if (w.a._length != n || w.a._buffer == nullptr) return false;
+  m->batch_id = w.batch_id;
   m->step = w.step;
   m->robot = w.robot;
-  m->a = {w.a0, w.a1};
+  m->rows = rows;
+  std::copy(w.rollout_ids._buffer, w.rollout_ids._buffer + rows, m->rollout_id.begin());
+  std::fill(m->rollout_id.begin() + rows, m->rollout_id.end(), 0U);
+  std::copy(w.a._buffer, w.a._buffer + n, m->a.begin());
+  std::fill(m->a.begin() + n, m->a.end(), 0.0F);
   return true;
 }
 

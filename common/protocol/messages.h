@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 #include <variant>
@@ -17,6 +18,8 @@ namespace dcada::protocol {
 inline constexpr int kNumRobots = 4;
 /// Capacity of Observation::values (the largest observation, warehouse, has 73 features).
 inline constexpr int kMaxObsDim = 80;
+/// The most rollouts one batch steps side by side (a batch of 1 is the sequential schedule).
+inline constexpr int kMaxBatch = 16;
 /// "No robot", "no candidate" or "no accepted candidate".
 inline constexpr std::int32_t kNone = -1;
 
@@ -46,32 +49,46 @@ enum class EventKind : std::uint8_t {
 // ---------------------------------------------------------------------------------------------
 // world channel
 
-/// coordinator -> simulator: reset the world with `episode_seed` and run at most `max_steps`.
+/// coordinator -> simulator: one rollout of batch `batch_id`: reset a world with `episode_seed`
+/// and run it for at most `max_steps`. The simulator starts the batch once it has all
+/// `batch_size` starts of it, and steps its worlds side by side.
 struct RolloutStart {
   std::uint32_t rollout_id = 0;
   std::uint64_t episode_seed = 0;
   std::int32_t max_steps = 0;
   std::int32_t prefix_steps = 0;  ///< report the discounted return after this many steps (0: no)
   double gamma = 1.0;             ///< discount of the discounted returns in the report
+  std::uint32_t batch_id = 0;     ///< batches are numbered from 0 in sending order
+  std::int32_t batch_size = 1;    ///< rollouts in the batch, in [1, kMaxBatch]
   bool operator==(const RolloutStart&) const = default;
 };
 
-/// simulator -> robot `robot` only: its own observation before step `step`.
+/// simulator -> robot `robot` only: its own observation before step `step` in each live world of
+/// batch `batch_id`. Row k (k < rows) belongs to rollout rollout_id[k] and holds `dim` floats at
+/// values[k * dim ...]; rows are in rollout order, and a world that ended is no longer a row.
 struct Observation {
-  std::uint32_t rollout_id = 0;
+  std::uint32_t batch_id = 0;
   std::int32_t step = 0;
   std::int32_t robot = 0;
-  std::int32_t dim = 0;  ///< valid entries of values (a bounded sequence on DDS)
-  std::array<float, kMaxObsDim> values{};
+  std::int32_t dim = 0;   ///< floats per row
+  std::int32_t rows = 0;  ///< live worlds, in [1, kMaxBatch]
+  std::array<std::uint32_t, kMaxBatch> rollout_id{};
+  std::array<float, kMaxBatch * kMaxObsDim> values{};
+  /// row k's observation (dim floats)
+  const float* row(int k) const { return values.data() + static_cast<std::ptrdiff_t>(k) * dim; }
+  float* row(int k) { return values.data() + static_cast<std::ptrdiff_t>(k) * dim; }
   bool operator==(const Observation&) const = default;
 };
 
-/// robot -> simulator: the robot's action for step `step`, each component in [-1, 1].
+/// robot -> simulator: the robot's action for step `step` in each row of the observation it
+/// answers (same rows, same order), each component in [-1, 1]: row k's at a[2k], a[2k + 1].
 struct Action {
-  std::uint32_t rollout_id = 0;
+  std::uint32_t batch_id = 0;
   std::int32_t step = 0;
   std::int32_t robot = 0;
-  std::array<float, 2> a{};
+  std::int32_t rows = 0;
+  std::array<std::uint32_t, kMaxBatch> rollout_id{};
+  std::array<float, 2 * kMaxBatch> a{};
   bool operator==(const Action&) const = default;
 };
 
