@@ -188,6 +188,8 @@ class SimNode : internal::NodeBase {
   void UpdateCounters() {
     const simserver::SimServerStats& st = sim_.stats();
     counters_.steps = st.steps;
+    counters_.batches = st.batches;
+    counters_.lock_steps = st.lock_steps;
     counters_.dropped = st.dropped();
     counters_.fallback_actions = st.fallback_actions;
     counters_.late_actions = st.dropped_step_mismatch + st.dropped_wrong_rollout;

@@ -67,6 +67,7 @@ void SimServer::Handle(const protocol::RolloutStart& start, protocol::Outbox* ou
 void SimServer::Begin(protocol::Outbox* out) {
   collecting_ = false;
   t_ = 0;
+  ++stats_.batches;
   for (int k = 0; k < batch_size_; ++k) {
     Slot& slot = slots_[static_cast<std::size_t>(k)];
     slot.discount = 1.0;
@@ -158,6 +159,7 @@ void SimServer::Advance(protocol::Outbox* out) {
   }
   live_.resize(kept);
   ++t_;
+  ++stats_.lock_steps;
   received_.fill(false);
   num_received_ = 0;
   if (!live_.empty()) SendObservations(out);

@@ -16,7 +16,9 @@ namespace dcada::simserver {
 struct SimServerStats {
   std::uint64_t rollouts_started = 0;
   std::uint64_t rollouts_reported = 0;
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;       ///< joint steps, summed over the worlds of each batch
+  std::uint64_t batches = 0;     ///< batches run
+  std::uint64_t lock_steps = 0;  ///< steps of batches (one observation-action round trip each)
   std::uint64_t dropped_unknown_robot = 0;  ///< an action from a robot index outside [0, N)
   std::uint64_t dropped_wrong_rollout = 0;  ///< an action or start for no / another rollout
   std::uint64_t dropped_step_mismatch = 0;  ///< an action for another step than the current one

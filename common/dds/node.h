@@ -43,7 +43,9 @@ struct NodeCounters {
   std::uint64_t gradient_updates = 0;
   std::uint64_t accepted_updates = 0;
   std::uint64_t perturbations = 0;
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;       ///< simulator: joint steps, over every world of each batch
+  std::uint64_t batches = 0;     ///< simulator: batches of rollouts run
+  std::uint64_t lock_steps = 0;  ///< simulator: batch steps (one observation-action round trip)
   std::uint64_t fallback_actions = 0;
   std::uint64_t late_actions = 0;
   std::uint64_t steps_skipped = 0;  ///< robots: steps whose observation never arrived

@@ -51,6 +51,8 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"accepted_updates", c.accepted_updates},
           {"perturbations", c.perturbations},
           {"steps", c.steps},
+          {"batches", c.batches},
+          {"lock_steps", c.lock_steps},
           {"fallback_actions", c.fallback_actions},
           {"late_actions", c.late_actions},
           {"steps_skipped", c.steps_skipped},

@@ -144,15 +144,21 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
   EXPECT_EQ(coordinator, (std::set<std::string>{protocol::kReportTopic, protocol::kStatusTopic}));
 
   ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
-  // and what each process counted: one observation per joint step, all of them its own
+  // and what each process counted: one observation message per batch step (carrying every
+  // live world's row), all of them its own
   const auto steps =
       Json::parse(ReadFile(dist / "summary.json"))["steps_used"].get<std::uint64_t>();
   EXPECT_EQ(steps, 20000U);
+  const Json sim = Json::parse(ReadFile(dist / "proc" / "sim_server.json"));
+  EXPECT_EQ(sim["counters"]["steps"].get<std::uint64_t>(), steps);
+  const auto lock_steps = sim["counters"]["lock_steps"].get<std::uint64_t>();
+  EXPECT_LT(lock_steps, steps);  // rollouts ran side by side
+  EXPECT_GT(lock_steps, steps / 16);
   for (int r = 0; r < 4; ++r) {
     const Json proc =
         Json::parse(ReadFile(dist / "proc" / ("robot" + std::to_string(r) + ".json")));
     EXPECT_EQ(proc["status"], "ok");
-    EXPECT_EQ(proc["counters"]["observations"].get<std::uint64_t>(), steps);
+    EXPECT_EQ(proc["counters"]["observations"].get<std::uint64_t>(), lock_steps);
     EXPECT_EQ(proc["counters"]["foreign_observations"].get<std::uint64_t>(), 0U);
   }
   const Json coord = Json::parse(ReadFile(dist / "proc" / "coordinator.json"));

@@ -20,9 +20,9 @@ void ExpectRoundTrip(const Plain& m) {
 }
 
 // the field counts this test sets: a field added to a message must be set below too
-static_assert(protocol::internal::FieldCount<protocol::RolloutStart>() == 5);
-static_assert(protocol::internal::FieldCount<protocol::Observation>() == 5);
-static_assert(protocol::internal::FieldCount<protocol::Action>() == 4);
+static_assert(protocol::internal::FieldCount<protocol::RolloutStart>() == 7);
+static_assert(protocol::internal::FieldCount<protocol::Observation>() == 7);
+static_assert(protocol::internal::FieldCount<protocol::Action>() == 6);
 static_assert(protocol::internal::FieldCount<protocol::RolloutAnnounce>() == 7);
 static_assert(protocol::internal::FieldCount<protocol::RolloutReturn>() == 5);
 static_assert(protocol::internal::FieldCount<protocol::DecisionResult>() == 4);
@@ -32,16 +32,26 @@ static_assert(protocol::internal::FieldCount<protocol::RolloutReport>() == 20);
 // every field of every message set to a value of its own (none equal to its default), so a
 // field that ToWire or FromWire forgets comes back different
 TEST(Wire, EveryFieldOfEveryMessageRoundTrips) {
-  const protocol::RolloutStart start{101, 0x0123456789ABCDEFULL, 102, 103, 0.875};
+  const protocol::RolloutStart start{101, 0x0123456789ABCDEFULL, 102, 103, 0.875, 104, 15};
   ExpectRoundTrip<dcada_dds_RolloutStart>(start);
 
-  protocol::Observation obs{201, 202, 3, protocol::kMaxObsDim, {}};
-  for (int i = 0; i < protocol::kMaxObsDim; ++i) {
-    obs.values[static_cast<std::size_t>(i)] = 0.25F * static_cast<float>(i) + 1.0F;
+  // a full batch: every row and every value of the message in use
+  protocol::Observation obs{201, 202, 3, protocol::kMaxObsDim, protocol::kMaxBatch, {}, {}};
+  for (int k = 0; k < protocol::kMaxBatch; ++k) {
+    obs.rollout_id[static_cast<std::size_t>(k)] = 1000U + static_cast<std::uint32_t>(k);
+  }
+  for (std::size_t i = 0; i < obs.values.size(); ++i) {
+    obs.values[i] = 0.25F * static_cast<float>(i) + 1.0F;
   }
   ExpectRoundTrip<dcada_dds_Observation>(obs);
 
-  const protocol::Action action{301, 302, 2, {0.5F, -0.75F}};
+  protocol::Action action{301, 302, 2, protocol::kMaxBatch, {}, {}};
+  for (int k = 0; k < protocol::kMaxBatch; ++k) {
+    action.rollout_id[static_cast<std::size_t>(k)] = 2000U + static_cast<std::uint32_t>(k);
+  }
+  for (std::size_t i = 0; i < action.a.size(); ++i) {
+    action.a[i] = 0.5F - 0.0625F * static_cast<float>(i);
+  }
   ExpectRoundTrip<dcada_dds_Action>(action);
 
   const protocol::RolloutAnnounce ann{401, 402, protocol::Purpose::kGradient, 1, 404, 405, 406};
@@ -98,21 +108,27 @@ TEST(Wire, AMessageThatDiffersInOneFieldIsNotEqual) {
 }
 
 TEST(Wire, ObservationRoundTripsAndBorrowsItsValues) {
+  // three rows of 70: only 3 x 70 values travel, packed
   protocol::Observation obs;
-  obs.rollout_id = 7;
+  obs.batch_id = 9;
+  obs.rows = 3;
+  obs.rollout_id = {7, 8, 10};
   obs.step = 42;
   obs.robot = 3;
   obs.dim = 70;
-  for (int i = 0; i < obs.dim; ++i) {
+  for (int i = 0; i < obs.rows * obs.dim; ++i) {
     obs.values[static_cast<std::size_t>(i)] = 0.5F * static_cast<float>(i) - 3.0F;
   }
   dcada_dds_Observation w{};
   ToWire(obs, &w);
-  EXPECT_EQ(w.values._length, 70U);
+  EXPECT_EQ(w.values._length, 210U);
+  EXPECT_EQ(w.rollout_ids._length, 3U);
   EXPECT_EQ(w.values._buffer, obs.values.data());
   protocol::Observation back;
   ASSERT_TRUE(FromWire(w, &back));
-  EXPECT_EQ(back.rollout_id, 7U);
+  EXPECT_EQ(back.batch_id, 9U);
+  EXPECT_EQ(back.rows, 3);
+  EXPECT_EQ(back.rollout_id, obs.rollout_id);
   EXPECT_EQ(back.step, 42);
   EXPECT_EQ(back.robot, 3);
   EXPECT_EQ(back.dim, 70);
@@ -123,14 +139,34 @@ TEST(Wire, ObservationRoundTripsAndBorrowsItsValues) {
   }
 }
 
-TEST(Wire, TooLongObservationIsMalformed) {
-  float values[protocol::kMaxObsDim + 1] = {};
-  dcada_dds_Observation w{};
-  w.values._length = protocol::kMaxObsDim + 1;
-  w.values._maximum = w.values._length;
-  w.values._buffer = values;
-  protocol::Observation back;
-  EXPECT_FALSE(FromWire(w, &back));
+TEST(Wire, ObservationsAndActionsOfTheWrongShapeAreMalformed) {
+  std::vector<float> values(2000, 0.0F);
+  std::vector<std::uint32_t> ids(20, 0U);
+  auto obs = [&](std::uint32_t rows, std::int32_t dim, std::uint32_t n) {
+    dcada_dds_Observation w{};
+    w.dim = dim;
+    w.rollout_ids = {rows, rows, ids.data(), false};
+    w.values = {n, n, values.data(), false};
+    protocol::Observation back;
+    return FromWire(w, &back);
+  };
+  EXPECT_TRUE(obs(2, 70, 140));
+  EXPECT_FALSE(obs(2, 70, 139));                     // not rows x dim values
+  EXPECT_FALSE(obs(0, 70, 0));                       // no row
+  EXPECT_FALSE(obs(17, 70, 17 * 70));                // more rows than a batch holds
+  EXPECT_FALSE(obs(1, protocol::kMaxObsDim + 1, 81));  // a row longer than an observation
+  EXPECT_FALSE(obs(1, 0, 0));
+  auto act = [&](std::uint32_t rows, std::uint32_t n) {
+    dcada_dds_Action w{};
+    w.rollout_ids = {rows, rows, ids.data(), false};
+    w.a = {n, n, values.data(), false};
+    protocol::Action back;
+    return FromWire(w, &back);
+  };
+  EXPECT_TRUE(act(3, 6));
+  EXPECT_FALSE(act(3, 5));
+  EXPECT_FALSE(act(0, 0));
+  EXPECT_FALSE(act(17, 34));
 }
 
 TEST(Wire, TeamMessagesRoundTripAndCheckTheirEnumerations) {
@@ -214,10 +250,13 @@ TEST(Wire, ReportAndActionRoundTrip) {
   EXPECT_EQ(back.dropped_messages, 4U);
 
   protocol::Action a;
-  a.rollout_id = 2;
+  a.batch_id = 2;
+  a.rows = 1;
+  a.rollout_id[0] = 2;
   a.step = 17;
   a.robot = 1;
-  a.a = {0.25F, -1.0F};
+  a.a[0] = 0.25F;
+  a.a[1] = -1.0F;
   dcada_dds_Action wa{};
   ToWire(a, &wa);
   protocol::Action a_back;

@@ -37,7 +37,9 @@ RobotAgent MakeAgent(const std::string& method, int robot = 0) {
 
 protocol::Observation Obs(std::uint32_t rollout, int step, int robot, std::uint64_t seed = 1) {
   protocol::Observation o;
-  o.rollout_id = rollout;
+  o.batch_id = rollout;  // a batch of one
+  o.rows = 1;
+  o.rollout_id[0] = rollout;
   o.step = step;
   o.robot = robot;
   o.dim = kObs;
@@ -87,13 +89,27 @@ struct Team {
   }
 };
 
-// the action the agent sends for one observation
-protocol::Action ActOn(RobotAgent& agent, const protocol::Observation& o) {
+// row 0's action of an action message
+std::array<float, 2> Row0(const protocol::Message& m) {
+  const auto& a = std::get<protocol::Action>(m);
+  EXPECT_GE(a.rows, 1);
+  return {a.a[0], a.a[1]};
+}
+
+// the action the agent sends for a one-row observation
+struct Acted {
+  std::array<float, 2> a{};
+  int step = 0;
+  int robot = 0;
+};
+Acted ActOn(RobotAgent& agent, const protocol::Observation& o) {
   Outbox out;
   agent.Handle(o, &out);
   EXPECT_EQ(out.size(), 1U);
   if (out.size() != 1U) return {};
-  return std::get<protocol::Action>(out[0]);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]).rows, 1);
+  const auto& m = std::get<protocol::Action>(out[0]);
+  return {Row0(out[0]), m.step, m.robot};
 }
 
 // pi(g_phi(o)) computed outside the agent
@@ -119,7 +135,7 @@ TEST(RobotAgentTest, ActsOnlyOnItsOwnObservation) {
   agent.Handle(Obs(0, 0, 1), &out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(agent.stats().dropped_wrong_robot, 1U);
-  const protocol::Action a = ActOn(agent, Obs(0, 0, 2));
+  const Acted a = ActOn(agent, Obs(0, 0, 2));
   EXPECT_EQ(a.robot, 2);
   EXPECT_EQ(a.step, 0);
   EXPECT_EQ(a.a, Expected(nullptr, Obs(0, 0, 2)));
@@ -264,7 +280,7 @@ TEST(RobotAgentTest, EarlyObservationWaitsForItsAnnouncement) {
   EXPECT_EQ(agent.stats().observations_deferred, 1U);
   agent.Handle(team.Announce(0, Purpose::kNominal), &out);
   ASSERT_EQ(out.size(), 1U);
-  EXPECT_EQ(std::get<protocol::Action>(out[0]).a, Expected(nullptr, Obs(0, 0, 0)));
+  EXPECT_EQ(Row0(out[0]), Expected(nullptr, Obs(0, 0, 0)));
 
   // stale and wrong-sized observations are dropped
   out.clear();
@@ -324,9 +340,9 @@ TEST(RobotAgentTest, NormalisationLearnsFromNominalEpisodesOnly) {
   const std::vector<double> mean = agent.normalizer().mean();
   // the same observation twice in an evaluation rollout gives the same action: no update
   agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
-  const protocol::Action a0 = ActOn(agent, Obs(1, 0, 0, 9));
+  const Acted a0 = ActOn(agent, Obs(1, 0, 0, 9));
   agent.Handle(team.Announce(2, Purpose::kBaseline, 0), &out);
-  const protocol::Action a1 = ActOn(agent, Obs(2, 0, 0, 9));
+  const Acted a1 = ActOn(agent, Obs(2, 0, 0, 9));
   EXPECT_EQ(a0.a, a1.a);
   EXPECT_EQ(agent.normalizer().count(), 3);
   EXPECT_EQ(agent.normalizer().mean(), mean);
@@ -338,14 +354,14 @@ TEST(RobotAgentTest, LocalFtSamplesOnGradientRolloutsAndUpdatesPhi) {
   Outbox out;
   agent.Handle(team.Event(EventKind::kRunStart), &out);
   agent.Handle(team.Announce(0, Purpose::kNominal), &out);
-  const protocol::Action nominal = ActOn(agent, Obs(0, 0, 0));
+  const Acted nominal = ActOn(agent, Obs(0, 0, 0));
   EXPECT_EQ(nominal.a, Expected(nullptr, Obs(0, 0, 0)));
   agent.Handle(team.Return(0, Purpose::kNominal, protocol::ReturnKind::kDiscountedPrefix, 1.0),
                &out);
   agent.Handle(team.Announce(1, Purpose::kGradient), &out);
   int differs = 0;
   for (int step = 0; step < 4; ++step) {
-    const protocol::Action a = ActOn(agent, Obs(1, step, 0));
+    const Acted a = ActOn(agent, Obs(1, step, 0));
     differs += a.a != Expected(nullptr, Obs(1, step, 0)) ? 1 : 0;
   }
   EXPECT_EQ(differs, 4);  // sampled, not tanh(mean)
@@ -366,6 +382,95 @@ TEST(RobotAgentTest, EachRobotDrawsFromItsOwnStream) {
   r1.Handle(t1.Event(EventKind::kDecisionStart, 1, 8), &out);
   EXPECT_NE(r0.candidate_noise(0), r1.candidate_noise(0));
   EXPECT_NE(r0.candidate_noise(0), r0.candidate_noise(1));
+}
+
+// a batch of `rows` rows of consecutive rollouts from `first`, row k drawn from seed + k
+protocol::Observation Batch(std::uint32_t batch, std::uint32_t first, int rows, int step) {
+  protocol::Observation o = Obs(first, step, 0);
+  o.batch_id = batch;
+  o.rows = rows;
+  for (int k = 0; k < rows; ++k) {
+    const protocol::Observation row = Obs(first, step, 0, 100 + static_cast<std::uint64_t>(k));
+    o.rollout_id[static_cast<std::size_t>(k)] = first + static_cast<std::uint32_t>(k);
+    std::copy(row.values.begin(), row.values.begin() + kObs, o.row(k));
+  }
+  return o;
+}
+
+protocol::Observation RowOf(const protocol::Observation& batch, int k) {
+  protocol::Observation o = Obs(0, batch.step, 0);
+  std::copy(batch.row(k), batch.row(k) + kObs, o.values.begin());
+  return o;
+}
+
+TEST(RobotAgentTest, EachRowOfABatchRunsWithItsRolloutsTransform) {
+  RobotAgent agent = MakeAgent("dcada", 0);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  const int m = config::LoadMethod("dcada").candidates;
+  agent.Handle(team.Event(EventKind::kDecisionStart, 0, m), &out);
+  agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
+  agent.Handle(team.Announce(2, Purpose::kCandidate, 0, 3), &out);
+  agent.Handle(team.Announce(3, Purpose::kCandidate, 0, 5), &out);
+  ASSERT_TRUE(out.empty());
+  const protocol::Observation obs = Batch(0, 0, 4, 0);
+  agent.Handle(obs, &out);
+  ASSERT_EQ(out.size(), 1U);
+  const auto& a = std::get<protocol::Action>(out[0]);
+  ASSERT_EQ(a.rows, 4);
+  const auto sigma = static_cast<float>(config::LoadMethod("dcada").sigma);
+  const std::array<int, 4> candidate = {-1, -1, 3, 5};
+  for (int k = 0; k < 4; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    EXPECT_EQ(a.rollout_id[uk], uk);
+    std::optional<Eigen::VectorXf> phi;
+    if (candidate[uk] >= 0) phi = Eigen::VectorXf(sigma * agent.candidate_noise(candidate[uk]));
+    const std::array<float, 2> expected = Expected(phi ? &*phi : nullptr, RowOf(obs, k));
+    EXPECT_EQ(a.a[2 * uk], expected[0]) << "row " << k;
+    EXPECT_EQ(a.a[2 * uk + 1], expected[1]) << "row " << k;
+  }
+  EXPECT_EQ(agent.stats().actions_sent, 4U);
+  // candidate rows differ from the baseline row on the same observation
+  protocol::Observation same = Batch(0, 1, 2, 1);
+  std::copy(same.row(0), same.row(0) + kObs, same.row(1));
+  out.clear();
+  agent.Handle(same, &out);
+  ASSERT_EQ(out.size(), 1U);
+  const auto& b = std::get<protocol::Action>(out[0]);
+  EXPECT_NE(std::make_pair(b.a[0], b.a[1]), std::make_pair(b.a[2], b.a[3]));
+}
+
+TEST(RobotAgentTest, ABatchWaitsForEveryRowsAnnouncementAndLaterBatchesDropEarlierRollouts) {
+  RobotAgent agent = MakeAgent("shared", 0);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  agent.Handle(Batch(0, 0, 2, 0), &out);  // rollout 1 not yet announced
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().observations_deferred, 1U);
+  agent.Handle(team.Announce(1, Purpose::kNominal), &out);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]).rows, 2);
+  // the next batch: rollouts 0 and 1 are over
+  agent.Handle(team.Announce(2, Purpose::kNominal), &out);
+  agent.Handle(Batch(1, 2, 1, 0), &out);
+  EXPECT_EQ(out.size(), 2U);
+  out.clear();
+  agent.Handle(Batch(0, 0, 2, 1), &out);           // an earlier batch
+  protocol::Observation gone = Batch(2, 1, 1, 0);  // a newer batch with a finished rollout
+  agent.Handle(gone, &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().dropped_stale, 2U);
+  protocol::Observation bad = Batch(1, 2, 1, 1);
+  bad.rows = protocol::kMaxBatch + 1;
+  agent.Handle(bad, &out);
+  bad.rows = 0;
+  agent.Handle(bad, &out);
+  EXPECT_EQ(agent.stats().dropped_malformed, 2U);
+  EXPECT_TRUE(out.empty());
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 # tests for runtime
 dcada_add_test(runtime_in_memory_bus_test LABEL unit SOURCES in_memory_bus_test.cc
                LIBS dcada::runtime)
+dcada_add_test(runtime_batching_test LABEL integration SOURCES batching_test.cc
+               LIBS dcada::runtime)
 dcada_add_test(runtime_methods_test LABEL integration SOURCES methods_test.cc
                LIBS dcada::runtime)
 dcada_add_test(runtime_run_experiment_test LABEL integration SOURCES run_experiment_test.cc

@@ -26,25 +26,33 @@ TEST(InMemoryBusTest, RoutesEveryMessageToItsTopicOnly) {
   run.Run();
   const coord::RunLog& log = run.coordinator().log();
   ASSERT_EQ(log.steps_used, 1500U);
-  // one observation and one action per robot and step; no robot saw another's observation
+  // rollouts ran side by side: fewer round trips than joint steps
+  const std::uint64_t lock_steps = run.sim().stats().lock_steps;
+  EXPECT_EQ(run.sim().stats().steps, log.steps_used);
+  EXPECT_LT(lock_steps, log.steps_used);
+  EXPECT_GT(run.sim().stats().batches, 1U);
+  // one observation and one action message per robot and batch step, one action per world; no
+  // robot saw another's observation
   for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(observations[static_cast<std::size_t>(i)], log.steps_used);
+    EXPECT_EQ(observations[static_cast<std::size_t>(i)], lock_steps);
     EXPECT_EQ(run.robot(i).stats().actions_sent, log.steps_used);
     EXPECT_EQ(run.robot(i).stats().dropped(), 0U);
   }
   const BusStats& s = run.bus().stats();
-  EXPECT_EQ(s.world_messages, 8 * log.steps_used + log.rollouts.size());
+  EXPECT_EQ(s.world_messages, 8 * lock_steps + log.rollouts.size());
   EXPECT_EQ(s.team_messages, log.team_messages);
   EXPECT_EQ(s.logger_messages, log.rollouts.size());
   EXPECT_EQ(s.undeliverable, 0U);
   EXPECT_EQ(run.sim().stats().dropped(), 0U);
   EXPECT_EQ(run.coordinator().stats().dropped(), 0U);
-  // the queue never holds more than a step's worth of messages
-  EXPECT_LE(max_pending, 8U);
+  // the queue never holds more than a batch's start (an announcement and a start per rollout,
+  // two events) or a step's messages
+  EXPECT_LE(max_pending, 2U * protocol::kMaxBatch + 2U);
 }
 
 TEST(InMemoryBusTest, DeliversInFifoOrderAndCountsUndeliverable) {
-  const config::Experiment e = test::SmallExperiment("mapping", "shared", "none", 200);
+  config::Experiment e = test::SmallExperiment("mapping", "shared", "none", 200);
+  e.max_batch = 1;
   const nn::Policy policy = test::TestPolicy(e);
   InProcessRun run(e, policy);
   InMemoryBus& bus = run.bus();

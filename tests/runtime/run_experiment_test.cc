@@ -53,9 +53,13 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
   const config::Experiment e = SmallExperiment("warehouse", "dcada", "none", 4321, 100, 3);
   const nn::Policy policy = TestPolicy(e);
   int calls = 0;
+  std::uint64_t last_rollouts = 0;
   RunCallbacks cb;
   cb.on_progress = [&](const RunProgress& p) {
     ++calls;
+    // once per delivery that finished rollouts (a batch may finish several at once)
+    EXPECT_GT(p.rollouts, last_rollouts);
+    last_rollouts = p.rollouts;
     // while the run is going there is metadata but no summary
     EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
     EXPECT_TRUE(std::filesystem::exists(dir / "metadata.json"));
@@ -63,7 +67,8 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
   };
   RunInfo info{"dcada run --test", "random-init(seed=1)"};
   const RunSummary s = RunExperiment(e, policy, dir, cb, info);
-  EXPECT_EQ(static_cast<std::uint64_t>(calls), s.rollouts);
+  EXPECT_GE(calls, 2);
+  EXPECT_EQ(last_rollouts, s.rollouts);
 
   // summary.json: the schema a sweep/report tool reads
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "summary.json"));

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -37,6 +38,7 @@ RolloutStart Start(std::uint32_t id, std::uint64_t seed, int max_steps, int pref
                    double gamma = 1.0) {
   RolloutStart s;
   s.rollout_id = id;
+  s.batch_id = id;  // a batch of one
   s.episode_seed = seed;
   s.max_steps = max_steps;
   s.prefix_steps = prefix;
@@ -46,10 +48,13 @@ RolloutStart Start(std::uint32_t id, std::uint64_t seed, int max_steps, int pref
 
 Action Act(std::uint32_t id, int step, int robot, float ax = 0.0F, float ay = 0.0F) {
   Action a;
-  a.rollout_id = id;
+  a.batch_id = id;
+  a.rows = 1;
+  a.rollout_id[0] = id;
   a.step = step;
   a.robot = robot;
-  a.a = {ax, ay};
+  a.a[0] = ax;
+  a.a[1] = ay;
   return a;
 }
 
@@ -88,7 +93,8 @@ TEST(SimServerTest, SendsEachRobotOnlyItsOwnObservation) {
     const auto& o = std::get<Observation>(out[static_cast<std::size_t>(i)]);
     EXPECT_EQ(o.robot, i);
     EXPECT_EQ(o.step, 0);
-    EXPECT_EQ(o.rollout_id, 0U);
+    EXPECT_EQ(o.rows, 1);
+    EXPECT_EQ(o.rollout_id[0], 0U);
     ASSERT_EQ(o.dim, 73);
     const float* expected = world.Observation(state, i);
     for (int k = 0; k < o.dim; ++k) EXPECT_EQ(o.values[static_cast<std::size_t>(k)], expected[k]);
@@ -234,9 +240,129 @@ TEST(SimServerTest, NewerStartPreemptsTheRunningRollout) {
   sim.Handle(Start(1, 2, 50), &out);
   EXPECT_EQ(sim.stats().preempted, 1U);
   ASSERT_EQ(out.size(), 4U);
-  EXPECT_EQ(std::get<Observation>(out[0]).rollout_id, 1U);
+  EXPECT_EQ(std::get<Observation>(out[0]).rollout_id[0], 1U);
   EXPECT_EQ(std::get<Observation>(out[0]).step, 0);
   EXPECT_EQ(sim.state().seed, 2U);
+}
+
+// answers every batched observation with each row's scripted action (keyed by its rollout)
+// until no world is left; returns the reports in the order they came
+std::vector<RolloutReport> DriveBatch(SimServer& sim, Outbox out) {
+  std::vector<RolloutReport> reports;
+  while (!out.empty()) {
+    Outbox next;
+    for (const auto& m : out) {
+      if (const auto* r = std::get_if<RolloutReport>(&m)) {
+        reports.push_back(*r);
+        continue;
+      }
+      const auto& o = std::get<Observation>(m);
+      Action a;
+      a.batch_id = o.batch_id;
+      a.step = o.step;
+      a.robot = o.robot;
+      a.rows = o.rows;
+      for (int k = 0; k < o.rows; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        a.rollout_id[uk] = o.rollout_id[uk];
+        const Action s = Scripted(o.rollout_id[uk], o.step, o.robot);
+        a.a[2 * uk] = s.a[0];
+        a.a[2 * uk + 1] = s.a[1];
+      }
+      sim.Handle(a, &next);
+    }
+    out = std::move(next);
+  }
+  return reports;
+}
+
+TEST(SimServerTest, ABatchStepsItsWorldsSideBySideAsIfEachRanAlone) {
+  const auto e = Exp("search_rescue", 40);
+  // three rollouts of batch 5: different seeds and lengths, one with a discounted prefix
+  std::vector<RolloutStart> starts = {Start(10, 1, 20), Start(11, 2, 7, 3, 0.9),
+                                      Start(12, 3, 1000)};
+  SimServer sim = MakeServer(e);
+  Outbox out;
+  for (RolloutStart& s : starts) {
+    s.batch_id = 5;
+    s.batch_size = 3;
+    out.clear();
+    sim.Handle(s, &out);
+    // nothing runs before the batch is complete
+    if (s.rollout_id != 12) EXPECT_TRUE(out.empty());
+  }
+  ASSERT_EQ(out.size(), 4U);
+  const auto& first = std::get<Observation>(out[2]);
+  EXPECT_EQ(first.robot, 2);
+  EXPECT_EQ(first.rows, 3);
+  EXPECT_EQ(first.rollout_id[1], 11U);
+  const std::vector<RolloutReport> reports = DriveBatch(sim, out);
+  ASSERT_EQ(reports.size(), 3U);
+  // the shortest ends first; the simulator stepped each world once per step it ran
+  EXPECT_EQ(reports[0].rollout_id, 11U);
+  EXPECT_EQ(reports[0].steps, 7);
+  std::uint64_t steps = 0;
+  for (const RolloutReport& r : reports) steps += static_cast<std::uint64_t>(r.steps);
+  EXPECT_EQ(sim.stats().steps, steps);
+  EXPECT_EQ(sim.stats().batches, 1U);
+  EXPECT_EQ(
+      sim.stats().lock_steps,
+      static_cast<std::uint64_t>(std::max({reports[0].steps, reports[1].steps, reports[2].steps})));
+  // each report equals that rollout's alone (a batch of one), bit for bit
+  for (const RolloutReport& r : reports) {
+    SimServer alone = MakeServer(e);
+    Outbox o;
+    const RolloutStart& s = starts[r.rollout_id - 10];
+    alone.Handle(Start(s.rollout_id, s.episode_seed, s.max_steps, s.prefix_steps, s.gamma), &o);
+    EXPECT_EQ(DriveBatch(alone, o).at(0), r) << r.rollout_id;
+  }
+}
+
+TEST(SimServerTest, BatchActionsMustAnswerTheLiveRowsInOrder) {
+  SimServer sim = MakeServer(Exp("mapping"));
+  Outbox out;
+  for (std::uint32_t id : {0U, 1U}) {
+    RolloutStart s = Start(id, id + 1, 50);
+    s.batch_id = 0;
+    s.batch_size = 2;
+    sim.Handle(s, &out);
+  }
+  ASSERT_EQ(sim.live(), 2);
+  Action a = Act(0, 0, 0);
+  a.batch_id = 0;
+  sim.Handle(a, &out);  // one row for two worlds
+  a.rows = 2;
+  a.rollout_id = {1, 0};  // the rows swapped
+  sim.Handle(a, &out);
+  EXPECT_EQ(sim.stats().dropped_wrong_rollout, 2U);
+  a.rollout_id = {0, 1};
+  a.a[3] = std::numeric_limits<float>::quiet_NaN();
+  sim.Handle(a, &out);
+  EXPECT_EQ(sim.stats().dropped_malformed, 1U);
+  EXPECT_EQ(sim.actions_received(), 0);
+  // a start of another size for the same batch, a repeated id: dropped
+  RolloutStart again = Start(2, 9, 50);
+  again.batch_id = 0;
+  again.batch_size = 3;
+  sim.Handle(again, &out);
+  RolloutStart old = Start(1, 9, 50);
+  old.batch_id = 1;
+  sim.Handle(old, &out);
+  EXPECT_EQ(sim.stats().dropped_wrong_rollout, 4U);
+  // a start of batch size 0 or beyond the capacity is malformed
+  RolloutStart big = Start(5, 9, 50);
+  big.batch_id = 3;
+  big.batch_size = protocol::kMaxBatch + 1;
+  sim.Handle(big, &out);
+  big.batch_size = 0;
+  sim.Handle(big, &out);
+  EXPECT_EQ(sim.stats().dropped_malformed, 3U);
+  // a newer batch preempts both running worlds
+  RolloutStart next = Start(7, 9, 50);
+  next.batch_id = 4;
+  sim.Handle(next, &out);
+  EXPECT_EQ(sim.stats().preempted, 2U);
+  EXPECT_EQ(sim.live(), 1);
 }
 
 }  // namespace

@@ -80,10 +80,13 @@ config::Experiment Exp() {
 
 Action Act(int step, int robot, float ax, float ay) {
   Action a;
-  a.rollout_id = 1;
+  a.batch_id = 1;
+  a.rows = 1;
+  a.rollout_id[0] = 1;
   a.step = step;
   a.robot = robot;
-  a.a = {ax, ay};
+  a.a[0] = ax;
+  a.a[1] = ay;
   return a;
 }
 
@@ -113,6 +116,8 @@ class FallbackTest : public ::testing::TestWithParam<bool> {
         deadline_(Timeouts(50ms), kT0) {
     protocol::RolloutStart start;
     start.rollout_id = 1;
+  start.batch_id = 1;
+    start.batch_id = 1;
     start.episode_seed = 77;
     start.max_steps = 20;
     start.gamma = 1.0;
@@ -146,6 +151,7 @@ TEST_P(FallbackTest, AMissingActionIsZeroThenZeroOrHeld) {
   Outbox out, ref, alt;
   protocol::RolloutStart start;
   start.rollout_id = 1;
+  start.batch_id = 1;
   start.episode_seed = 77;
   start.max_steps = 20;
   start.gamma = 1.0;

@@ -53,9 +53,12 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
   EXPECT_EQ(wire["team"]["samples_on_wire"], summary["team_messages"]);
   EXPECT_GE(wire["channels"]["team"]["total"]["data"].get<std::uint64_t>(),
             summary["team_messages"].get<std::uint64_t>());
+  // one observation sample per robot and batch step
+  const auto sim = ReadJson(dir / "proc" / "sim_server.json");
+  EXPECT_EQ(sim["counters"]["steps"], summary["steps_used"]);
   for (int i = 0; i < 4; ++i) {
     const std::string topic = "dcada_world_observation_r" + std::to_string(i);
-    EXPECT_EQ(wire["topics"][topic]["samples"], summary["steps_used"]) << topic;
+    EXPECT_EQ(wire["topics"][topic]["samples"], sim["counters"]["lock_steps"]) << topic;
   }
   EXPECT_GT(wire["channels"]["discovery"]["total"]["rtps_bytes"].get<std::uint64_t>(), 0U);
 
