@@ -1,5 +1,6 @@
 #include "common/nn/policy.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -12,6 +13,9 @@ namespace dcada::nn {
 namespace {
 
 using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Eigen::Index;
+using Packet = Eigen::internal::packet_traits<float>::type;
+constexpr Index kPacket = Eigen::internal::packet_traits<float>::size;
 
 constexpr std::array<const char*, 8> kTensorNames = {"l1.w",   "l1.b",   "l2.w",      "l2.b",
                                                      "mean.w", "mean.b", "log_std.w", "log_std.b"};
@@ -99,6 +103,107 @@ void ReluInPlace(Eigen::VectorXf& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = v[i] > 0.0F ? v[i] : 0.0F;
 }
 
+void ReluInPlace(float* v, Index n) {
+  for (Index i = 0; i < n; ++i) v[i] = v[i] > 0.0F ? v[i] : 0.0F;
+}
+
+// The batched dense layer. Output element i of row r is summed exactly as Eigen 3.4's
+// column-major matrix-vector product (general_matrix_vector_product, ColMajor) sums it in
+// Forward: the input columns are cut into blocks (all of them when there are fewer than 128,
+// else 16 at a time); per block a fused multiply-add chain over k in order starts from zero, and
+// the block's sum is added to the result, which starts at the bias. Every element has its own
+// lane, so the result does not depend on how rows and outputs are grouped into tiles: a row gives
+// the same bits alone, in any batch and at any position. What batching buys is the weight tile:
+// it is loaded once for up to four rows instead of once per row.
+Index GemvColumnBlock(Index out, Index in) {
+  if (in < 128) return in;
+  return out * Index{sizeof(float)} < 32000 ? 16 : 4;
+}
+
+// res_r[i, i + NP packets) += sum over k in [k0, k1) of w(i.., k) x_r[k] for NR rows r
+template <int NP, int NR>
+void DenseTile(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+               Index x_stride, float* res, Index res_stride) {
+  using Eigen::internal::pmadd;
+  // plain arrays: std::array would drop the vector type's alignment attribute
+  Packet acc[static_cast<std::size_t>(NP * NR)];
+  for (Packet& a : acc) a = Eigen::internal::pset1<Packet>(0.0F);
+  for (Index k = k0; k < k1; ++k) {
+    Packet wk[static_cast<std::size_t>(NP)];
+    for (int p = 0; p < NP; ++p) {
+      wk[p] = Eigen::internal::ploadu<Packet>(w + k * ld + i + p * kPacket);
+    }
+    for (int r = 0; r < NR; ++r) {
+      const Packet xr = Eigen::internal::pset1<Packet>(x[r * x_stride + k]);
+      for (int p = 0; p < NP; ++p) {
+        Packet& a = acc[r * NP + p];
+        a = pmadd(wk[p], xr, a);
+      }
+    }
+  }
+  for (int r = 0; r < NR; ++r) {
+    for (int p = 0; p < NP; ++p) {
+      float* dst = res + r * res_stride + i + p * kPacket;
+      Eigen::internal::pstoreu(
+          dst, Eigen::internal::padd(Eigen::internal::ploadu<Packet>(dst), acc[r * NP + p]));
+    }
+  }
+}
+
+// DenseTile over all rows: groups of four, then the remainder
+template <int NP>
+void DenseTileRows(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+                   Index x_stride, Index rows, float* res, Index res_stride) {
+  Index r = 0;
+  for (; r + 4 <= rows; r += 4) {
+    DenseTile<NP, 4>(w, ld, i, k0, k1, x + r * x_stride, x_stride, res + r * res_stride,
+                     res_stride);
+  }
+  const float* xr = x + r * x_stride;
+  float* rr = res + r * res_stride;
+  switch (rows - r) {
+    case 3:
+      DenseTile<NP, 3>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
+      break;
+    case 2:
+      DenseTile<NP, 2>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
+      break;
+    case 1:
+      DenseTile<NP, 1>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
+      break;
+    default:
+      break;
+  }
+}
+
+// res_r += w x_r for `rows` rows (row r of x at x + r x_stride, its result column at
+// res + r res_stride); w.rows() must be a multiple of kPacket
+void DenseBatch(const Matrix& w, const float* x, Index x_stride, Index rows, float* res,
+                Index res_stride) {
+  const Index out = w.rows();
+  const Index in = w.cols();
+  const Index block = GemvColumnBlock(out, in);
+  for (Index k0 = 0; k0 < in; k0 += block) {
+    const Index k1 = std::min(k0 + block, in);
+    Index i = 0;
+    for (; i + 4 * kPacket <= out; i += 4 * kPacket) {
+      DenseTileRows<4>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
+    }
+    for (; i < out; i += kPacket) {
+      DenseTileRows<1>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
+    }
+  }
+}
+
+void CheckBatch(const PolicyArch& arch, int rows, int stride) {
+  if (rows < 0)
+    throw std::invalid_argument("policy batch rows must be >= 0, got " + std::to_string(rows));
+  if (stride < arch.obs_dim) {
+    throw std::invalid_argument("policy batch stride " + std::to_string(stride) +
+                                " is shorter than obs_dim " + std::to_string(arch.obs_dim));
+  }
+}
+
 }  // namespace
 
 Policy::Policy(const PolicyArch& arch) : arch_(arch) {
@@ -145,21 +250,69 @@ PolicyOutput Policy::Forward(const float* obs) const {
   h2_ = b2_;
   h2_.noalias() += w2_ * h1_;
   ReluInPlace(h2_);
-
-  // heads; log-std clamped to the architecture's range
-  PolicyOutput out;
-  out.mean = bm_;
-  out.mean.noalias() += wm_.transpose() * h2_;
-  out.log_std = bs_;
-  out.log_std.noalias() += ws_.transpose() * h2_;
-  out.log_std = out.log_std.cwiseMax(arch_.log_std_min).cwiseMin(arch_.log_std_max);
-  return out;
+  return Heads(h2_.data());
 }
 
 void Policy::Act(const float* obs, float* action) const {
   const PolicyOutput out = Forward(obs);
   action[0] = std::tanh(out.mean[0]);
   action[1] = std::tanh(out.mean[1]);
+}
+
+void Policy::ReserveBatch(int rows) const {
+  if (h1b_.cols() >= rows) return;
+  h1b_.resize(arch_.hidden, rows);
+  h2b_.resize(arch_.hidden, rows);
+}
+
+void Policy::HiddenBatch(const float* obs, int rows, int stride) const {
+  ReserveBatch(rows);
+  const Index hid = arch_.hidden;
+  // as in Forward, each layer starts at its bias and adds the product
+  h1b_.leftCols(rows).colwise() = b1_;
+  DenseBatch(w1_, obs, stride, rows, h1b_.data(), hid);
+  ReluInPlace(h1b_.data(), hid * rows);
+  h2b_.leftCols(rows).colwise() = b2_;
+  DenseBatch(w2_, h1b_.data(), hid, rows, h2b_.data(), hid);
+  ReluInPlace(h2b_.data(), hid * rows);
+}
+
+PolicyOutput Policy::Heads(const float* h2) const {
+  // row-major matrix-vector products (2 x hidden each, 1% of the work), per row also in the
+  // batched calls; log-std clamped to the architecture's range
+  const Eigen::Map<const Vector> h(h2, arch_.hidden);
+  PolicyOutput out;
+  out.mean = bm_;
+  out.mean.noalias() += wm_.transpose() * h;
+  out.log_std = bs_;
+  out.log_std.noalias() += ws_.transpose() * h;
+  out.log_std = out.log_std.cwiseMax(arch_.log_std_min).cwiseMin(arch_.log_std_max);
+  return out;
+}
+
+void Policy::ForwardBatch(const float* obs, int rows, int stride, PolicyOutput* out) const {
+  CheckBatch(arch_, rows, stride);
+  if (arch_.hidden % kPacket != 0) {
+    // the tiles need whole packets of outputs; any other width takes the per-row path
+    for (int r = 0; r < rows; ++r) out[r] = Forward(obs + std::ptrdiff_t{r} * stride);
+    return;
+  }
+  HiddenBatch(obs, rows, stride);
+  for (int r = 0; r < rows; ++r) out[r] = Heads(h2b_.col(r).data());
+}
+
+void Policy::ActBatch(const float* obs, int rows, int stride, float* actions) const {
+  CheckBatch(arch_, rows, stride);
+  if (arch_.hidden % kPacket != 0) {
+    for (int r = 0; r < rows; ++r) Act(obs + std::ptrdiff_t{r} * stride, actions + 2 * r);
+    return;
+  }
+  HiddenBatch(obs, rows, stride);
+  for (int r = 0; r < rows; ++r) {
+    const PolicyOutput out = Heads(h2b_.col(r).data());
+    actions[2 * r] = std::tanh(out.mean[0]);
+    actions[2 * r + 1] = std::tanh(out.mean[1]);
+  }
 }
 
 std::vector<NamedTensor> Policy::Tensors() const {

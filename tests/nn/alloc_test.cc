@@ -49,5 +49,34 @@ TEST(AllocationTest, ForwardActAndApplyDoNotAllocate) {
   }
 }
 
+TEST(AllocationTest, BatchedCallsDoNotAllocateOnceWarm) {
+  const Policy policy = Policy::Random(PolicyArch{.obs_dim = 73}, 1);
+  constexpr int kRows = 16;
+  const std::vector<float> obs(73 * kRows, 0.5F);
+  std::vector<float> actions(2 * kRows);
+  std::vector<PolicyOutput> out(kRows);
+  // the first batch of the largest size sizes the scratch
+  policy.ActBatch(obs.data(), kRows, 73, actions.data());
+  float sum = 0.0F;
+
+  const long before = Allocations();
+  for (int rows = 1; rows <= kRows; ++rows) {
+    policy.ActBatch(obs.data(), rows, 73, actions.data());
+    policy.ForwardBatch(obs.data(), rows, 73, out.data());
+    sum += actions[0] + out[0].mean[1];
+  }
+  const long allocations = Allocations() - before;
+
+  EXPECT_EQ(allocations, 0);
+  EXPECT_NE(sum, 0.0F);
+
+  // ReserveBatch sizes it ahead: a policy reserved for 16 rows never allocates in ActBatch
+  const Policy reserved = Policy::Random(PolicyArch{.obs_dim = 73}, 2);
+  reserved.ReserveBatch(kRows);
+  const long before_reserved = Allocations();
+  reserved.ActBatch(obs.data(), kRows, 73, actions.data());
+  EXPECT_EQ(Allocations() - before_reserved, 0);
+}
+
 }  // namespace
 }  // namespace dcada::nn
