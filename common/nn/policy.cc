@@ -16,6 +16,10 @@ using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eige
 using Eigen::Index;
 using Packet = Eigen::internal::packet_traits<float>::type;
 constexpr Index kPacket = Eigen::internal::packet_traits<float>::size;
+// a tile of the batched layers: kTileOut packets of outputs for kTileRows rows, 24 accumulators
+// (of AVX-512's 32 registers); measured against 4 x 4, 2 x 8 and 3 x 6 at B = 4..16
+constexpr int kTileOut = 4;
+constexpr int kTileRows = 6;
 
 constexpr std::array<const char*, 8> kTensorNames = {"l1.w",   "l1.b",   "l2.w",      "l2.b",
                                                      "mean.w", "mean.b", "log_std.w", "log_std.b"};
@@ -114,7 +118,7 @@ void ReluInPlace(float* v, Index n) {
 // the block's sum is added to the result, which starts at the bias. Every element has its own
 // lane, so the result does not depend on how rows and outputs are grouped into tiles: a row gives
 // the same bits alone, in any batch and at any position. What batching buys is the weight tile:
-// it is loaded once for up to four rows instead of once per row.
+// it is loaded once for up to kTileRows rows instead of once per row.
 Index GemvColumnBlock(Index out, Index in) {
   if (in < 128) return in;
   return out * Index{sizeof(float)} < 32000 ? 16 : 4;
@@ -126,22 +130,29 @@ void DenseTile(const float* w, Index ld, Index i, Index k0, Index k1, const floa
                Index x_stride, float* res, Index res_stride) {
   using Eigen::internal::pmadd;
   // plain arrays: std::array would drop the vector type's alignment attribute
+  // (the unroll pragmas keep the accumulators in registers; GCC otherwise spills them)
   Packet acc[static_cast<std::size_t>(NP * NR)];
-  for (Packet& a : acc) a = Eigen::internal::pset1<Packet>(0.0F);
+#pragma GCC unroll 32
+  for (int a = 0; a < NP * NR; ++a) acc[a] = Eigen::internal::pset1<Packet>(0.0F);
   for (Index k = k0; k < k1; ++k) {
     Packet wk[static_cast<std::size_t>(NP)];
+#pragma GCC unroll 8
     for (int p = 0; p < NP; ++p) {
       wk[p] = Eigen::internal::ploadu<Packet>(w + k * ld + i + p * kPacket);
     }
+#pragma GCC unroll 8
     for (int r = 0; r < NR; ++r) {
       const Packet xr = Eigen::internal::pset1<Packet>(x[r * x_stride + k]);
+#pragma GCC unroll 8
       for (int p = 0; p < NP; ++p) {
         Packet& a = acc[r * NP + p];
         a = pmadd(wk[p], xr, a);
       }
     }
   }
+#pragma GCC unroll 8
   for (int r = 0; r < NR; ++r) {
+#pragma GCC unroll 8
     for (int p = 0; p < NP; ++p) {
       float* dst = res + r * res_stride + i + p * kPacket;
       Eigen::internal::pstoreu(
@@ -150,30 +161,30 @@ void DenseTile(const float* w, Index ld, Index i, Index k0, Index k1, const floa
   }
 }
 
-// DenseTile over all rows: groups of four, then the remainder
-template <int NP>
+// DenseTile for the last `left` (< NR) rows of a batch
+template <int NP, int NR>
+void DenseTileRemainder(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+                        Index x_stride, Index left, float* res, Index res_stride) {
+  if constexpr (NR > 1) {
+    if (left == NR - 1) {
+      DenseTile<NP, NR - 1>(w, ld, i, k0, k1, x, x_stride, res, res_stride);
+    } else {
+      DenseTileRemainder<NP, NR - 1>(w, ld, i, k0, k1, x, x_stride, left, res, res_stride);
+    }
+  }
+}
+
+// DenseTile over all rows: groups of NR, then the remainder
+template <int NP, int NR>
 void DenseTileRows(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
                    Index x_stride, Index rows, float* res, Index res_stride) {
   Index r = 0;
-  for (; r + 4 <= rows; r += 4) {
-    DenseTile<NP, 4>(w, ld, i, k0, k1, x + r * x_stride, x_stride, res + r * res_stride,
-                     res_stride);
+  for (; r + NR <= rows; r += NR) {
+    DenseTile<NP, NR>(w, ld, i, k0, k1, x + r * x_stride, x_stride, res + r * res_stride,
+                      res_stride);
   }
-  const float* xr = x + r * x_stride;
-  float* rr = res + r * res_stride;
-  switch (rows - r) {
-    case 3:
-      DenseTile<NP, 3>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
-      break;
-    case 2:
-      DenseTile<NP, 2>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
-      break;
-    case 1:
-      DenseTile<NP, 1>(w, ld, i, k0, k1, xr, x_stride, rr, res_stride);
-      break;
-    default:
-      break;
-  }
+  DenseTileRemainder<NP, NR>(w, ld, i, k0, k1, x + r * x_stride, x_stride, rows - r,
+                             res + r * res_stride, res_stride);
 }
 
 // res_r += w x_r for `rows` rows (row r of x at x + r x_stride, its result column at
@@ -186,11 +197,12 @@ void DenseBatch(const Matrix& w, const float* x, Index x_stride, Index rows, flo
   for (Index k0 = 0; k0 < in; k0 += block) {
     const Index k1 = std::min(k0 + block, in);
     Index i = 0;
-    for (; i + 4 * kPacket <= out; i += 4 * kPacket) {
-      DenseTileRows<4>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
+    for (; i + kTileOut * kPacket <= out; i += kTileOut * kPacket) {
+      DenseTileRows<kTileOut, kTileRows>(w.data(), out, i, k0, k1, x, x_stride, rows, res,
+                                         res_stride);
     }
     for (; i < out; i += kPacket) {
-      DenseTileRows<1>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
+      DenseTileRows<1, kTileRows>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
     }
   }
 }
@@ -202,6 +214,13 @@ void CheckBatch(const PolicyArch& arch, int rows, int stride) {
     throw std::invalid_argument("policy batch stride " + std::to_string(stride) +
                                 " is shorter than obs_dim " + std::to_string(arch.obs_dim));
   }
+}
+
+// The tiles need whole packets of outputs; any other width takes the per-row path, and so does
+// a single row, for which Forward's GEMV (eight packets in flight) is the faster kernel. Both
+// paths give the same bits.
+bool UseBatchKernel(const PolicyArch& arch, int rows) {
+  return rows > 1 && arch.hidden % kPacket == 0;
 }
 
 }  // namespace
@@ -292,8 +311,7 @@ PolicyOutput Policy::Heads(const float* h2) const {
 
 void Policy::ForwardBatch(const float* obs, int rows, int stride, PolicyOutput* out) const {
   CheckBatch(arch_, rows, stride);
-  if (arch_.hidden % kPacket != 0) {
-    // the tiles need whole packets of outputs; any other width takes the per-row path
+  if (!UseBatchKernel(arch_, rows)) {
     for (int r = 0; r < rows; ++r) out[r] = Forward(obs + std::ptrdiff_t{r} * stride);
     return;
   }
@@ -303,7 +321,7 @@ void Policy::ForwardBatch(const float* obs, int rows, int stride, PolicyOutput* 
 
 void Policy::ActBatch(const float* obs, int rows, int stride, float* actions) const {
   CheckBatch(arch_, rows, stride);
-  if (arch_.hidden % kPacket != 0) {
+  if (!UseBatchKernel(arch_, rows)) {
     for (int r = 0; r < rows; ++r) Act(obs + std::ptrdiff_t{r} * stride, actions + 2 * r);
     return;
   }
