@@ -5,6 +5,11 @@ find_package(benchmark REQUIRED)
 add_executable(dcada_bench_nn nn_bench.cc)
 target_link_libraries(dcada_bench_nn PRIVATE benchmark::benchmark dcada::nn)
 
+# the per-sample compute floor of a joint step: 4 x (16-ray cast + MLP 73-256-256-4), single
+# and batched over B worlds
+add_executable(dcada_bench_floor floor_bench.cc)
+target_link_libraries(dcada_bench_floor PRIVATE benchmark::benchmark dcada::nn)
+
 # one joint step of the whole team per environment (sensors, transform, policy, physics)
 add_executable(dcada_bench_step step_bench.cc)
 target_link_libraries(dcada_bench_step PRIVATE benchmark::benchmark dcada::eval dcada::config)
