@@ -187,6 +187,7 @@ void BM_FloorBatched(benchmark::State& state) {
   core::Rng rng(1);
   const Mlp mlp(rng);
   std::vector<World> world;
+  world.reserve(static_cast<std::size_t>(worlds));
   for (int i = 0; i < worlds; ++i) world.push_back(MakeWorld(rng));
   Eigen::MatrixXf x(kObs, worlds);
   Eigen::MatrixXf h1(kHidden, worlds);
@@ -213,6 +214,7 @@ void BM_FloorActBatch(benchmark::State& state) {
   const nn::Policy policy = nn::Policy::Random(nn::PolicyArch{.obs_dim = kObs}, 1);
   policy.ReserveBatch(worlds);
   std::vector<World> world;
+  world.reserve(static_cast<std::size_t>(worlds));
   for (int i = 0; i < worlds; ++i) world.push_back(MakeWorld(rng));
   Eigen::MatrixXf x(kObs, worlds);
   std::vector<float> actions(static_cast<std::size_t>(2 * worlds));

@@ -66,6 +66,8 @@ TEST(PolicyBatchTest, EveryRowMatchesForwardBitForBitForEveryBatchSizeAndPositio
   // position of every batch size; each must equal Forward/Act on that row exactly
   for (const PolicyArch& arch : kArchs) {
     const Policy policy = NoisyPolicy(arch, 7 + static_cast<std::uint64_t>(arch.obs_dim));
+    // the expected values come from another instance, with scratch of its own
+    // NOLINTNEXTLINE(performance-unnecessary-copy-initialization): the copy is the point
     const Policy single = policy;
     core::Rng rng(8);
     const int stride = arch.obs_dim;
