@@ -119,6 +119,8 @@ void ReluInPlace(float* v, Index n) {
 // lane, so the result does not depend on how rows and outputs are grouped into tiles: a row gives
 // the same bits alone, in any batch and at any position. What batching buys is the weight tile:
 // it is loaded once for up to kTileRows rows instead of once per row.
+// The order is Eigen's, not ours: nn_policy_batch_test compares the bits with Forward, so an
+// Eigen release that sums differently fails there instead of changing results silently.
 Index GemvColumnBlock(Index out, Index in) {
   if (in < 128) return in;
   return out * Index{sizeof(float)} < 32000 ? 16 : 4;
