@@ -36,7 +36,8 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
                    static_cast<std::uint64_t>(config.robot)),
       action_rng_(config.run_seed, core::Stream::kAction, static_cast<std::uint64_t>(config.robot)),
       input_(static_cast<std::size_t>(policy.arch().obs_dim)),
-      hat_(static_cast<std::size_t>(policy.arch().obs_dim)) {
+      inputs_(static_cast<std::size_t>(protocol::kMaxBatch * policy.arch().obs_dim)) {
+  policy_.ReserveBatch(protocol::kMaxBatch);
   if (config.robot < 0 || config.robot >= protocol::kNumRobots) {
     std::string msg = "robot index ";
     msg.append(std::to_string(config.robot)).append(" is outside [0, 4)");
@@ -132,37 +133,49 @@ void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
   action.step = obs.step;
   action.robot = config_.robot;
   action.rows = obs.rows;
+  // each row: own observation -> (normalise) -> g_phi of its rollout -> the policy's input
+  const int dim = obs.dim;
+  bool sampled = false;
   for (int k = 0; k < obs.rows; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     const Binding& b = *Find(obs.rollout_id[uk]);
     action.rollout_id[uk] = b.rollout_id;
-    float* a = action.a.data() + 2 * uk;
-    // own observation -> (normalise) -> g_phi -> frozen policy
     const float* row = obs.row(k);
-    std::copy(row, row + obs.dim, input_.begin());
+    std::copy(row, row + dim, input_.begin());
     if (config_.method.normalize_obs) {
       // statistics learn from nominal episodes only, so all rollouts of a decision (or a
       // gradient rollout and its CRN baseline) see the same normalisation
       if (b.purpose == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
       normalizer_.Normalize(input_.data());
     }
-    const float* x = input_.data();
+    float* x = inputs_.data() + uk * static_cast<std::size_t>(dim);
     if (uses_transform_) {
-      b.transform->Apply(x, hat_.data());
-      x = hat_.data();
+      b.transform->Apply(input_.data(), x);
+    } else {
+      std::copy(input_.begin(), input_.end(), x);
     }
     if (b.purpose == protocol::Purpose::kGradient && tuner_ != nullptr) {
       // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
       const nn::PolicyOutput po = policy_.Forward(x);
       const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
       tuner_->Record(input_.data(), s.u);
-      a[0] = s.action[0];
-      a[1] = s.action[1];
-    } else {
-      policy_.Act(x, a);
+      action.a[2 * uk] = s.action[0];
+      action.a[2 * uk + 1] = s.action[1];
+      sampled = true;
     }
-    ++stats_.actions_sent;
   }
+  // the frozen policy for every row at once (each row's bits are those of one Act); rows with
+  // a sampled action (gradient rollouts, which run alone) are left as they are
+  if (!sampled) {
+    policy_.ActBatch(inputs_.data(), obs.rows, dim, action.a.data());
+  } else {
+    for (int k = 0; k < obs.rows; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (Find(obs.rollout_id[uk])->purpose == protocol::Purpose::kGradient) continue;
+      policy_.Act(inputs_.data() + uk * static_cast<std::size_t>(dim), action.a.data() + 2 * uk);
+    }
+  }
+  stats_.actions_sent += static_cast<std::uint64_t>(obs.rows);
   // a later step than expected: the observations between were lost (a best-effort world
   // channel); the simulator has applied its fallback for them
   stats_.steps_skipped += static_cast<std::uint64_t>(obs.step - next_step_);

@@ -142,8 +142,8 @@ class RobotAgent {
   std::int64_t return_count_ = 0;
 
   // per-step scratch
-  std::vector<float> input_;
-  std::vector<float> hat_;
+  std::vector<float> input_;   // one row's observation, normalised
+  std::vector<float> inputs_;  // the policy's input of every row of a batch, row after row
   RobotStats stats_;
 };
 

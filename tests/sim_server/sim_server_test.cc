@@ -289,7 +289,9 @@ TEST(SimServerTest, ABatchStepsItsWorldsSideBySideAsIfEachRanAlone) {
     out.clear();
     sim.Handle(s, &out);
     // nothing runs before the batch is complete
-    if (s.rollout_id != 12) EXPECT_TRUE(out.empty());
+    if (s.rollout_id != 12) {
+      EXPECT_TRUE(out.empty());
+    }
   }
   ASSERT_EQ(out.size(), 4U);
   const auto& first = std::get<Observation>(out[2]);
