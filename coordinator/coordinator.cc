@@ -80,7 +80,7 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
   // observation statistics learn from every step, and a gradient rollout's update changes the
   // next rollout's transform: these methods run one rollout at a time
   if (m.normalize_obs || schedule_ == Schedule::kLocalFt) max_batch_ = 1;
-  batch_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
+  group_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
 }
 
 void Coordinator::Start(protocol::Outbox* out) {
@@ -90,33 +90,59 @@ void Coordinator::Start(protocol::Outbox* out) {
   if (config_.budget == 0) {
     Finish(out);
   } else {
-    PlanBatch(out);
+    Plan(out);
   }
 }
 
 void Coordinator::Handle(const protocol::RolloutReport& report, protocol::Outbox* out) {
-  // a report of the batch in flight, once
-  const std::uint32_t first = batch_.empty() ? 0 : batch_.front().rollout_id;
-  const std::uint32_t index = report.rollout_id - first;
-  if (finished_ || batch_.empty() || report.rollout_id < first || index >= batch_.size() ||
-      batch_[index].reported) {
+  // a report of a running rollout, once (started rollouts have consecutive ids)
+  Pending* p = nullptr;
+  if (!finished_ && !started_rollouts_.empty()) {
+    const std::uint32_t first = started_rollouts_.front().rollout_id;
+    const std::uint32_t index = report.rollout_id - first;
+    if (report.rollout_id >= first && index < started_rollouts_.size()) {
+      p = &started_rollouts_[index];
+    }
+  }
+  if (p == nullptr || p->reported) {
     ++stats_.dropped_unexpected;
     return;
   }
-  Pending& p = batch_[index];
   // a rollout runs at least one step and stops early only when its episode ended
-  if (report.steps < 1 || report.steps > p.max_steps ||
-      (report.steps < p.max_steps && !report.done)) {
+  if (report.steps < 1 || report.steps > p->max_steps ||
+      (report.steps < p->max_steps && !report.done)) {
     ++stats_.dropped_malformed;
     return;
   }
-  p.reported = true;
-  p.report = report;
-  // take the reports in schedule order
-  while (!finished_ && processed_ < batch_.size() && batch_[processed_].reported) {
-    Process(batch_[processed_++], out);
+  p->reported = true;
+  p->report = report;
+  --running_;
+  const bool evaluation =
+      p->purpose == protocol::Purpose::kBaseline || p->purpose == protocol::Purpose::kCandidate;
+  if (evaluation) {
+    eval_returns_[static_cast<std::size_t>((p->candidate + 1) * eval_seeds_) + p->repeat] =
+        report.ret;
+    ++eval_reported_;
   }
-  if (!finished_ && processed_ == batch_.size()) PlanBatch(out);
+  // log in schedule order
+  while (!finished_ && !started_rollouts_.empty() && started_rollouts_.front().reported) {
+    const Pending done = started_rollouts_.front();
+    started_rollouts_.pop_front();
+    unlogged_steps_ -= static_cast<std::uint64_t>(done.max_steps);
+    Process(done, out);
+  }
+  if (finished_) return;
+  MaybeDecide(out);
+  Plan(out);
+}
+
+void Coordinator::MaybeDecide(protocol::Outbox* out) {
+  if (next_ != Next::kDecide || eval_reported_ < (candidates_ + 1) * eval_seeds_) return;
+  // the sequential schedule decides unless the budget runs out by the last evaluation; while
+  // everything started fits the budget with a step to spare that cannot happen, otherwise
+  // (a rollout cut to the budget) wait until every report is logged
+  if (!started_rollouts_.empty() && log_.steps_used + unlogged_steps_ >= config_.budget) return;
+  Decide(out);
 }
 
 void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
@@ -143,7 +169,7 @@ void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
     case protocol::Purpose::kBaseline:
     case protocol::Purpose::kCandidate:
       log_.steps_evaluation += steps;
-      rec.decision = static_cast<std::int64_t>(log_.decisions.size()) - 1;
+      rec.decision = p.decision;
       break;
     case protocol::Purpose::kGradient:
       log_.steps_gradient += steps;
@@ -162,14 +188,13 @@ void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
       // local fine-tuning with CRN: the due episode's first Tc steps are the gradient
       // rollout's baseline
       if (schedule_ == Schedule::kLocalFt && config_.method.crn && Due(log_.nominal_episodes)) {
-        Broadcast(&logged, protocol::ReturnKind::kDiscountedPrefix,
-                  p.report.prefix_discounted_ret, out);
+        Broadcast(&logged, protocol::ReturnKind::kDiscountedPrefix, p.report.prefix_discounted_ret,
+                  out);
       }
       return;
     case protocol::Purpose::kBaseline:
     case protocol::Purpose::kCandidate:
       Broadcast(&logged, protocol::ReturnKind::kTotal, p.report.ret, out);
-      return_sums_[static_cast<std::size_t>(p.candidate + 1)] += p.report.ret;
       return;
     case protocol::Purpose::kGradient:
       Broadcast(&logged, protocol::ReturnKind::kDiscounted, p.report.discounted_ret, out);
@@ -186,6 +211,7 @@ Coordinator::Pending Coordinator::NextRollout() const {
   Pending p;
   switch (next_) {
     case Next::kNominal:
+    case Next::kPerturb:  // the perturbation goes out just before this episode starts
       p.purpose = protocol::Purpose::kNominal;
       p.round = static_cast<std::uint32_t>(planned_nominal_);
       p.seed = core::EpisodeSeed(config_.run_seed, planned_nominal_);
@@ -215,40 +241,35 @@ Coordinator::Pending Coordinator::NextRollout() const {
       break;
     }
     case Next::kDecide:
-    case Next::kPerturb:
       break;
   }
   return p;
 }
 
-void Coordinator::PlanBatch(protocol::Outbox* out) {
-  // what the schedule does between batches (it needed the results of the last one)
-  if (next_ == Next::kDecide) Decide(out);
-  if (next_ == Next::kPerturb) {
-    SendEvent(protocol::EventKind::kPerturb, protocol::kNone,
-              static_cast<std::uint32_t>(log_.perturbations++), 0, out);
-    next_ = Next::kNominal;
-  }
-  // then the rollouts that follow, while they are independent, fit the budget and the batch
-  batch_.clear();
-  processed_ = 0;
-  const std::uint64_t remaining = config_.budget - log_.steps_used;
-  std::uint64_t planned = 0;
-  bool more = true;
-  while (more && batch_.size() < static_cast<std::size_t>(max_batch_)) {
+void Coordinator::Plan(protocol::Outbox* out) {
+  // start the schedule's next rollouts while they need nothing still running, fit the budget
+  // and max_batch; they go to the simulator as one group
+  group_.clear();
+  while (!finished_ && running_ < max_batch_ && next_ != Next::kDecide) {
     Pending p = NextRollout();
+    const std::uint64_t remaining = config_.budget - log_.steps_used;
     const auto length = static_cast<std::uint64_t>(p.length);
-    const bool fits = planned + length <= remaining;
-    // only the first rollout of a batch may be cut to the budget (the run's last rollout)
-    if (!fits && !batch_.empty()) break;
+    // with a step to spare, so that no rollout started beside others can end the run
+    const bool fits = unlogged_steps_ + length < remaining;
+    if (!fits && !started_rollouts_.empty()) break;  // wait until nothing runs, then cut it
+    if (next_ == Next::kPerturb) {
+      SendEvent(protocol::EventKind::kPerturb, protocol::kNone,
+                static_cast<std::uint32_t>(log_.perturbations++), 0, out);
+      next_ = Next::kNominal;
+    }
     if (next_ == Next::kEvaluation) {
       if (!decision_started_) StartDecision(out);
       p.round = round_;
       p.seed = EvaluationSeed(p.candidate, p.repeat);
+      p.decision = static_cast<std::int64_t>(log_.decisions.size()) - 1;
     }
     p.rollout_id = next_rollout_id_++;
-    p.max_steps = static_cast<std::int32_t>(std::min(length, remaining - planned));
-    planned += static_cast<std::uint64_t>(p.max_steps);
+    p.max_steps = static_cast<std::int32_t>(std::min(length, remaining - unlogged_steps_));
     protocol::RolloutAnnounce a;
     a.seq = next_seq_++;
     a.rollout_id = p.rollout_id;
@@ -259,16 +280,18 @@ void Coordinator::PlanBatch(protocol::Outbox* out) {
     a.repeat = p.repeat;
     out->emplace_back(a);
     ++log_.team_messages;
-    batch_.push_back(p);
+    started_rollouts_.push_back(p);
+    unlogged_steps_ += static_cast<std::uint64_t>(p.max_steps);
+    ++running_;
+    group_.push_back(p);
     Advance();
-    // a rollout after a transform change (a decision, a perturbation, a gradient update)
-    // belongs to the next batch
-    more = fits && p.purpose != protocol::Purpose::kGradient &&
-           (next_ == Next::kNominal || next_ == Next::kEvaluation);
+    // the rollout cut to the budget is the run's last; a gradient update follows its rollout
+    if (!fits || p.purpose == protocol::Purpose::kGradient) break;
   }
-  const auto size = static_cast<std::int32_t>(batch_.size());
+  if (group_.empty()) return;
+  const auto size = static_cast<std::int32_t>(group_.size());
   const std::uint32_t batch_id = next_batch_id_++;
-  for (const Pending& p : batch_) {
+  for (const Pending& p : group_) {
     protocol::RolloutStart st;
     st.rollout_id = p.rollout_id;
     st.episode_seed = p.seed;
@@ -323,7 +346,8 @@ void Coordinator::StartDecision(protocol::Outbox* out) {
   d.round = round_;
   d.robot = decision_robot_;
   log_.decisions.push_back(d);
-  return_sums_.assign(static_cast<std::size_t>(candidates_ + 1), 0.0);
+  eval_returns_.assign(static_cast<std::size_t>((candidates_ + 1) * eval_seeds_), 0.0);
+  eval_reported_ = 0;
   SendEvent(protocol::EventKind::kDecisionStart, decision_robot_, round_, candidates_, out);
 }
 
@@ -337,17 +361,22 @@ std::uint64_t Coordinator::EvaluationSeed(std::int32_t candidate, std::uint32_t 
 }
 
 void Coordinator::Decide(protocol::Outbox* out) {
+  // R_m: the returns summed in slot order (S baseline rollouts, then S per candidate)
+  sums_.assign(static_cast<std::size_t>(candidates_ + 1), 0.0);
+  for (std::size_t slot = 0; slot < eval_returns_.size(); ++slot) {
+    sums_[slot / static_cast<std::size_t>(eval_seeds_)] += eval_returns_[slot];
+  }
   // m* = argmax_m R_m (ties: the lowest m); accept iff R_m* - R0 > tau (or always_best)
   const auto s = static_cast<double>(eval_seeds_);
-  const double r0 = return_sums_[0] / s;
+  const double r0 = sums_[0] / s;
   std::int32_t best = 0;
   for (std::int32_t m = 1; m < candidates_; ++m) {
-    if (return_sums_[static_cast<std::size_t>(m + 1)] / s >
-        return_sums_[static_cast<std::size_t>(best + 1)] / s) {
+    if (sums_[static_cast<std::size_t>(m + 1)] / s >
+        sums_[static_cast<std::size_t>(best + 1)] / s) {
       best = m;
     }
   }
-  const double r_best = return_sums_[static_cast<std::size_t>(best + 1)] / s;
+  const double r_best = sums_[static_cast<std::size_t>(best + 1)] / s;
   const bool accept = config_.method.always_accept || r_best - r0 > config_.method.accept_margin;
   DecisionRecord& d = log_.decisions.back();
   d.baseline_return = r0;

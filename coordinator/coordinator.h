@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "common/config/experiment.h"
@@ -37,14 +38,16 @@ int ShortRolloutSteps(int horizon, double fraction);
 /// the schedule (nominal episodes, adaptation rounds, which robot and candidate each rollout is
 /// for, episode seeds), the budget and the accept/reject decision.
 ///
-/// Rollouts run in batches: consecutive rollouts of the sequential schedule that need nothing of
-/// each other's results (no transform changes between them) are started together, up to
-/// max_batch, and only while all of them fit the remaining budget at full length, so every
-/// rollout runs exactly as it would one at a time. Reports are taken in schedule order, so the
-/// log, the budget accounting, the broadcast returns and the decisions are those of the
-/// sequential schedule whatever the batch size. It receives nothing but
-/// RolloutReports (scalars): every other message type is rejected at compile time, so it can
-/// never see an observation, an action, a parameter vector or a gradient. It sends team
+/// Rollouts run side by side: the coordinator keeps up to max_batch rollouts of the sequential
+/// schedule running at once, starting the next one as soon as it needs nothing that is still
+/// running (a DC-Ada decision waits for its evaluations only; the transforms a running rollout
+/// uses stay as they were when it was announced) and fits the remaining budget at full length
+/// with everything in flight (a rollout that does not fit waits until nothing runs, then is
+/// cut to the budget), so every rollout runs exactly as it would one at a time. Reports are
+/// logged in schedule order, so the log, the budget accounting, the broadcast returns and the
+/// decisions are those of the sequential schedule whatever max_batch and the timing. It receives
+/// nothing but RolloutReports (scalars): every other message type is rejected at compile time, so
+/// it can never see an observation, an action, a parameter vector or a gradient. It sends team
 /// messages (announcements, scalar returns, decisions, events) and RolloutStarts.
 class Coordinator {
  public:
@@ -70,7 +73,8 @@ class Coordinator {
  private:
   enum class Schedule { kNominalOnly, kDcAda, kRandomPerturb, kLocalFt };
   /// What the schedule does next: a nominal episode, an evaluation rollout of the current
-  /// decision, a gradient rollout, or (between batches) the decision or the perturbation.
+  /// decision, a gradient rollout, the decision (once its evaluations are reported) or the
+  /// perturbation (sent just before the next rollout starts).
   enum class Next { kNominal, kEvaluation, kGradient, kDecide, kPerturb };
 
   struct Pending {
@@ -84,14 +88,17 @@ class Coordinator {
     std::int32_t length = 0;        ///< the rollout's nominal length (T or Tc)
     std::int32_t max_steps = 0;     ///< its length cut to the remaining budget
     std::int32_t prefix_steps = 0;  ///< the report's discounted prefix (0: none)
+    std::int64_t decision = -1;     ///< index into RunLog::decisions (evaluations)
     bool reported = false;
     protocol::RolloutReport report;
   };
 
-  void PlanBatch(protocol::Outbox* out);
+  void Plan(protocol::Outbox* out);
   Pending NextRollout() const;
   void Advance();
   void Process(const Pending& rollout, protocol::Outbox* out);
+  /// The current decision's evaluations are all reported: decide unless the run is over.
+  void MaybeDecide(protocol::Outbox* out);
   void StartDecision(protocol::Outbox* out);
   void Decide(protocol::Outbox* out);
   void Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
@@ -112,9 +119,10 @@ class Coordinator {
   int max_batch_;
   bool started_ = false;
   bool finished_ = false;
-  // the batch in flight, in schedule order; batch_[processed_] is the next report to take
-  std::vector<Pending> batch_;
-  std::size_t processed_ = 0;
+  // the rollouts started and not yet logged, in schedule order (front: the next to log)
+  std::deque<Pending> started_rollouts_;
+  int running_ = 0;                   // started, not yet reported
+  std::uint64_t unlogged_steps_ = 0;  // max_steps of every rollout started and not yet logged
   std::uint32_t next_batch_id_ = 0;
   std::uint32_t next_rollout_id_ = 0;
   std::uint32_t next_seq_ = 0;
@@ -125,8 +133,11 @@ class Coordinator {
   bool decision_started_ = false;
   std::uint32_t round_ = 0;
   std::int32_t decision_robot_ = 0;
-  int eval_slot_ = 0;                // (candidate + 1) * S + repeat of the next evaluation
-  std::vector<double> return_sums_;  // per candidate + 1 (0: baseline)
+  int eval_slot_ = 0;                 // (candidate + 1) * S + repeat of the next evaluation
+  int eval_reported_ = 0;             // the current decision's evaluations reported
+  std::vector<double> eval_returns_;  // per slot, summed in slot order by Decide
+  std::vector<double> sums_;          // Decide's scratch: per candidate + 1 (0: baseline)
+  std::vector<Pending> group_;        // the rollouts Plan starts together
   RunLog log_;
   CoordinatorStats stats_;
 };

@@ -47,7 +47,7 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
     throw std::invalid_argument("policy obs_dim exceeds protocol::kMaxObsDim");
   }
   // the announced rollouts of the running batch and of the next one
-  bound_.reserve(2 * static_cast<std::size_t>(protocol::kMaxBatch));
+  bound_.reserve(4 * static_cast<std::size_t>(protocol::kMaxBatch));
   const Eigen::Index p = transform_.num_params();
   noise_ = Eigen::MatrixXf::Zero(p, std::max(candidates_, 0));
   scratch_noise_ = Eigen::VectorXf::Zero(p);
@@ -94,8 +94,7 @@ const RobotAgent::Binding* RobotAgent::Find(std::uint32_t rollout_id) const {
 }
 
 void RobotAgent::Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out) {
-  if (has_batch_ &&
-      (obs.batch_id < batch_id_ || (obs.batch_id == batch_id_ && obs.step < next_step_))) {
+  if (obs.step < next_step_) {
     ++stats_.dropped_stale;
     return;
   }
@@ -119,14 +118,13 @@ void RobotAgent::Receive(const protocol::Observation& obs, bool retry, protocol:
 }
 
 void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
-  if (!has_batch_ || obs.batch_id != batch_id_) {
-    // a new batch: the rollouts before its first row are over
-    has_batch_ = true;
-    batch_id_ = obs.batch_id;
-    next_step_ = 0;
-    const std::uint32_t first = obs.rollout_id[0];
-    std::erase_if(bound_, [&](const Binding& b) { return b.rollout_id < first; });
-  }
+  // a rollout older than the newest row that is no longer a row has ended (worlds only leave,
+  // and new ones join with newer ids)
+  const auto* ids = obs.rollout_id.data();
+  const std::uint32_t newest = ids[obs.rows - 1];
+  std::erase_if(bound_, [&](const Binding& b) {
+    return b.rollout_id < newest && !std::binary_search(ids, ids + obs.rows, b.rollout_id);
+  });
   protocol::Action& action =
       std::get<protocol::Action>(out->emplace_back(std::in_place_type<protocol::Action>));
   action.batch_id = obs.batch_id;
@@ -264,7 +262,7 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
     gradient_rollout_ = msg.rollout_id;
   }
   if (bound_.size() == bound_.capacity()) {
-    bound_.erase(bound_.begin());  // more announced rollouts than two batches hold
+    bound_.erase(bound_.begin());  // far more announced rollouts than can run
     ++stats_.dropped_stale;
   }
   bound_.push_back(b);
@@ -292,6 +290,7 @@ void RobotAgent::Apply(const protocol::RolloutReturn& msg, protocol::Outbox* /*o
   } else if (return_count_ > 0) {
     baseline = return_sum_ / static_cast<double>(return_count_);
   }
+  KeepRunningTransform();
   stats_.gradient_updates +=
       static_cast<std::uint64_t>(tuner_->Update(&transform_, msg.value - baseline));
   return_sum_ += msg.value;
@@ -310,6 +309,7 @@ void RobotAgent::Apply(const protocol::DecisionResult& msg, protocol::Outbox* /*
   deciding_ = false;
   if (msg.accepted >= 0 && msg.accepted < candidates_) {
     // phi_i += alpha * sigma * eps_m*
+    KeepRunningTransform();
     AddScaled(step_, noise_.col(msg.accepted), &transform_.mutable_params());
     ++stats_.accepted_updates;
   } else if (msg.accepted != protocol::kNone) {
@@ -337,6 +337,7 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
     case protocol::EventKind::kPerturb:
       if (!uses_transform_) return;
       DrawNoise(scratch_noise_);
+      KeepRunningTransform();
       AddScaled(sigma_, scratch_noise_, &transform_.mutable_params());
       ++stats_.perturbations;
       return;
@@ -345,7 +346,6 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
       ended_ = true;
       bound_.clear();
       newest_announced_.reset();
-      has_batch_ = false;
       deferred_.reset();
       held_.clear();
       return;
@@ -369,13 +369,36 @@ void RobotAgent::ResetRun() {
   action_rng_ = core::Rng(config_.run_seed, core::Stream::kAction, r);
   bound_.clear();
   newest_announced_.reset();
-  has_batch_ = false;
   next_step_ = 0;
   deciding_ = false;
   gradient_rollout_.reset();
   crn_baseline_.reset();
   return_sum_ = 0.0;
   return_count_ = 0;
+}
+
+void RobotAgent::KeepRunningTransform() {
+  // rollouts announced with the current phi keep running with it: they move to a copy
+  const bool used = std::any_of(bound_.begin(), bound_.end(),
+                                [&](const Binding& b) { return b.transform == &transform_; });
+  if (!used) return;
+  nn::Transform* copy = nullptr;
+  for (const std::unique_ptr<nn::Transform>& t : kept_) {
+    const bool in_use = std::any_of(bound_.begin(), bound_.end(),
+                                    [&](const Binding& b) { return b.transform == t.get(); });
+    if (!in_use) {
+      copy = t.get();
+      break;
+    }
+  }
+  if (copy == nullptr) {
+    kept_.push_back(std::make_unique<nn::Transform>(transform_.obs_dim()));
+    copy = kept_.back().get();
+  }
+  copy->mutable_params() = transform_.params();
+  for (Binding& b : bound_) {
+    if (b.transform == &transform_) b.transform = copy;
+  }
 }
 
 void RobotAgent::DrawNoise(Eigen::Ref<Eigen::VectorXf> noise) {

@@ -123,9 +123,10 @@ class RobotAgent {
   const Binding* Find(std::uint32_t rollout_id) const;
   std::vector<Binding> bound_;  // in announcement (= rollout id) order, capacity kept
   std::optional<std::uint32_t> newest_announced_;
-  // the current batch
-  bool has_batch_ = false;
-  std::uint32_t batch_id_ = 0;
+  // transforms of running rollouts that phi has moved away from (reused once unused)
+  std::vector<std::unique_ptr<nn::Transform>> kept_;
+  void KeepRunningTransform();
+  // the simulator's next step (numbered over the run)
   std::int32_t next_step_ = 0;
   std::optional<protocol::Observation> deferred_;
 

@@ -12,13 +12,16 @@ static_assert(sim::kActionDim == 2);
 
 std::uint64_t SimServerStats::dropped() const {
   return dropped_unknown_robot + dropped_wrong_rollout + dropped_step_mismatch + dropped_duplicate +
-         dropped_malformed;
+         dropped_malformed + dropped_capacity;
 }
 
 SimServer::SimServer(const sim::EnvParams& env, const sim::TeamSensors& sensors,
                      const sim::StressParams& stress)
     : world_(env, sensors, stress), slots_(static_cast<std::size_t>(protocol::kMaxBatch)) {
+  for (int k = protocol::kMaxBatch - 1; k >= 0; --k) free_.push_back(k);
   live_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
+  group_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
+  joining_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
   if (world_.obs_dim() > protocol::kMaxObsDim) {
     std::string msg = "observation dimension ";
     msg.append(std::to_string(world_.obs_dim()))
@@ -39,47 +42,55 @@ void SimServer::Handle(const protocol::RolloutStart& start, protocol::Outbox* ou
     ++stats_.dropped_malformed;
     return;
   }
-  // batch ids do not decrease and rollout ids increase: anything else is stale or repeated
-  const bool newer_batch = !started_any_ || start.batch_id > batch_id_;
-  const bool same_batch = started_any_ && collecting_ && start.batch_id == batch_id_ &&
-                          start.batch_size == batch_size_;
-  if ((!newer_batch && !same_batch) || (started_any_ && start.rollout_id <= last_rollout_)) {
+  // group and rollout ids increase, and a group's starts come together: anything else is
+  // stale or repeated
+  const bool next_of_group =
+      collecting_ && start.batch_id == batch_id_ && start.batch_size == batch_size_;
+  const bool new_group = !collecting_ && (!started_any_ || start.batch_id > batch_id_);
+  if ((!next_of_group && !new_group) || (started_any_ && start.rollout_id <= last_rollout_)) {
     ++stats_.dropped_wrong_rollout;
     return;
   }
-  if (newer_batch) {
-    // a newer batch preempts whatever was collected or running
-    stats_.preempted += live_.size();
-    live_.clear();
+  if (free_.empty()) {
+    ++stats_.dropped_capacity;  // more worlds than a message holds: the coordinator's error
+    return;
+  }
+  if (new_group) {
     collecting_ = true;
-    collected_ = 0;
     batch_id_ = start.batch_id;
     batch_size_ = start.batch_size;
+    group_.clear();
   }
   started_any_ = true;
   last_rollout_ = start.rollout_id;
-  Slot& slot = slots_[static_cast<std::size_t>(collected_++)];
-  slot.start = start;
+  const int k = free_.back();
+  free_.pop_back();
+  slots_[static_cast<std::size_t>(k)].start = start;
+  group_.push_back(k);
   ++stats_.rollouts_started;
-  if (collected_ == batch_size_) Begin(out);
+  if (static_cast<std::int32_t>(group_.size()) == batch_size_) Join(out);
 }
 
-void SimServer::Begin(protocol::Outbox* out) {
+void SimServer::Join(protocol::Outbox* out) {
+  // the group's worlds start; they join the live ones at the next step (now, when none runs)
   collecting_ = false;
-  t_ = 0;
   ++stats_.batches;
-  for (int k = 0; k < batch_size_; ++k) {
+  for (const int k : group_) {
     Slot& slot = slots_[static_cast<std::size_t>(k)];
     slot.discount = 1.0;
     slot.discounted = 0.0;
     slot.prefix = 0.0;
     slot.previous = {};
     world_.Reset(slot.start.episode_seed, &slot.state);
-    live_.push_back(k);
+    joining_.push_back(k);
   }
-  received_.fill(false);
-  num_received_ = 0;
-  SendObservations(out);
+  group_.clear();
+  if (live_.empty()) {
+    live_.swap(joining_);
+    received_.fill(false);
+    num_received_ = 0;
+    SendObservations(out);
+  }
 }
 
 void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
@@ -88,7 +99,7 @@ void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
     ++stats_.dropped_unknown_robot;
     return;
   }
-  if (live_.empty() || action.batch_id != batch_id_) {
+  if (live_.empty()) {
     ++stats_.dropped_wrong_rollout;
     return;
   }
@@ -153,11 +164,15 @@ void SimServer::Advance(protocol::Outbox* out) {
     if (slot.state.t == slot.start.prefix_steps) slot.prefix = slot.discounted;
     if (slot.state.done || slot.state.t >= slot.start.max_steps) {
       SendReport(slot, out);
+      free_.push_back(k);
     } else {
       live_[kept++] = k;
     }
   }
   live_.resize(kept);
+  // worlds of a group that came during the step join now (their rollout ids are the newest)
+  live_.insert(live_.end(), joining_.begin(), joining_.end());
+  joining_.clear();
   ++t_;
   ++stats_.lock_steps;
   received_.fill(false);
@@ -171,7 +186,7 @@ void SimServer::SendObservations(protocol::Outbox* out) {
   for (int i = 0; i < sim::kNumRobots; ++i) {
     auto& obs = std::get<protocol::Observation>(
         out->emplace_back(std::in_place_type<protocol::Observation>));
-    obs.batch_id = batch_id_;
+    obs.batch_id = batch_id_;  // the newest group started
     obs.step = t_;
     obs.robot = i;
     obs.dim = dim;

@@ -12,7 +12,12 @@ constexpr std::size_t kCompactAfter = 64;
 InMemoryBus::InMemoryBus(simserver::SimServer* sim,
                          std::array<robot::RobotAgent*, protocol::kNumRobots> robots,
                          coord::Coordinator* coordinator)
-    : sim_(sim), robots_(robots), coordinator_(coordinator) {}
+    : sim_(sim), robots_(robots), coordinator_(coordinator) {
+  // the most one delivery sends: a report per world that ended, the next step's four
+  // observations, a group's announcements and starts; the queue holds a few of those
+  outbox_.reserve(4 * protocol::kMaxBatch + 8);
+  queue_.reserve(8 * protocol::kMaxBatch + 16);
+}
 
 void InMemoryBus::Start() {
   outbox_.clear();

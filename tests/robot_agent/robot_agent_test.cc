@@ -49,6 +49,12 @@ protocol::Observation Obs(std::uint32_t rollout, int step, int robot, std::uint6
   return o;
 }
 
+// the same observation at another simulator step (steps are numbered over the run)
+protocol::Observation At(protocol::Observation o, int step) {
+  o.step = step;
+  return o;
+}
+
 // builds team messages with consecutive sequence numbers
 struct Team {
   std::uint32_t seq = 0;
@@ -340,9 +346,9 @@ TEST(RobotAgentTest, NormalisationLearnsFromNominalEpisodesOnly) {
   const std::vector<double> mean = agent.normalizer().mean();
   // the same observation twice in an evaluation rollout gives the same action: no update
   agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
-  const Acted a0 = ActOn(agent, Obs(1, 0, 0, 9));
+  const Acted a0 = ActOn(agent, At(Obs(1, 0, 0, 9), 3));
   agent.Handle(team.Announce(2, Purpose::kBaseline, 0), &out);
-  const Acted a1 = ActOn(agent, Obs(2, 0, 0, 9));
+  const Acted a1 = ActOn(agent, At(Obs(2, 0, 0, 9), 4));
   EXPECT_EQ(a0.a, a1.a);
   EXPECT_EQ(agent.normalizer().count(), 3);
   EXPECT_EQ(agent.normalizer().mean(), mean);
@@ -361,7 +367,7 @@ TEST(RobotAgentTest, LocalFtSamplesOnGradientRolloutsAndUpdatesPhi) {
   agent.Handle(team.Announce(1, Purpose::kGradient), &out);
   int differs = 0;
   for (int step = 0; step < 4; ++step) {
-    const Acted a = ActOn(agent, Obs(1, step, 0));
+    const Acted a = ActOn(agent, At(Obs(1, step, 0), step + 1));
     differs += a.a != Expected(nullptr, Obs(1, step, 0)) ? 1 : 0;
   }
   EXPECT_EQ(differs, 4);  // sampled, not tanh(mean)
@@ -454,23 +460,61 @@ TEST(RobotAgentTest, ABatchWaitsForEveryRowsAnnouncementAndLaterBatchesDropEarli
   agent.Handle(team.Announce(1, Purpose::kNominal), &out);
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(std::get<protocol::Action>(out[0]).rows, 2);
-  // the next batch: rollouts 0 and 1 are over
+  // the next step: rollout 0 has ended, rollout 2 has joined
   agent.Handle(team.Announce(2, Purpose::kNominal), &out);
-  agent.Handle(Batch(1, 2, 1, 0), &out);
+  protocol::Observation next = Batch(1, 1, 2, 1);
+  next.rollout_id[1] = 2;
+  agent.Handle(next, &out);
   EXPECT_EQ(out.size(), 2U);
   out.clear();
-  agent.Handle(Batch(0, 0, 2, 1), &out);           // an earlier batch
-  protocol::Observation gone = Batch(2, 1, 1, 0);  // a newer batch with a finished rollout
+  agent.Handle(Batch(0, 0, 2, 0), &out);           // an earlier step
+  protocol::Observation gone = Batch(2, 0, 1, 2);  // a later step with an ended rollout
   agent.Handle(gone, &out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(agent.stats().dropped_stale, 2U);
-  protocol::Observation bad = Batch(1, 2, 1, 1);
+  protocol::Observation bad = Batch(1, 2, 1, 3);
   bad.rows = protocol::kMaxBatch + 1;
   agent.Handle(bad, &out);
   bad.rows = 0;
   agent.Handle(bad, &out);
   EXPECT_EQ(agent.stats().dropped_malformed, 2U);
   EXPECT_TRUE(out.empty());
+}
+
+TEST(RobotAgentTest, ARunningRolloutKeepsTheTransformItWasAnnouncedWith) {
+  RobotAgent agent = MakeAgent("dcada", 0);
+  const config::MethodParams m = config::LoadMethod("dcada");
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);  // runs on across the decision
+  agent.Handle(team.Event(EventKind::kDecisionStart, 0, m.candidates), &out);
+  agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
+  agent.Handle(Batch(0, 0, 2, 0), &out);
+  const Eigen::VectorXf eps = agent.candidate_noise(2);
+  agent.Handle(team.Decision(0, 2), &out);  // phi_0 moves to alpha * sigma * eps_2
+  ASSERT_GT(agent.phi().norm(), 0.0F);
+  agent.Handle(team.Announce(2, Purpose::kNominal), &out);  // a new episode, with the new phi
+  out.clear();
+  const protocol::Observation obs = Batch(1, 0, 3, 1);  // rows 0, 1, 2
+  agent.Handle(obs, &out);
+  ASSERT_EQ(out.size(), 1U);
+  const auto& a = std::get<protocol::Action>(out[0]);
+  ASSERT_EQ(a.rows, 3);
+  const Eigen::VectorXf phi = agent.phi();
+  const std::array<std::array<float, 2>, 3> expected = {Expected(nullptr, RowOf(obs, 0)),
+                                                        Expected(nullptr, RowOf(obs, 1)),
+                                                        Expected(&phi, RowOf(obs, 2))};
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.a[2 * k], expected[k][0]) << "row " << k;
+    EXPECT_EQ(a.a[2 * k + 1], expected[k][1]) << "row " << k;
+  }
+  EXPECT_NE(expected[2], Expected(nullptr, RowOf(obs, 2)));  // the update makes a difference
+  // once rollouts 0 and 1 have left, the kept copy is free for the next update
+  out.clear();
+  agent.Handle(Batch(1, 2, 1, 2), &out);
+  EXPECT_EQ(out.size(), 1U);
+  EXPECT_EQ(agent.stats().dropped(), 0U);
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ TEST(BatchingTest, DcAdaBatchesAnIntervalWithTheFirstDecisionThenOneDecisionEach
   const std::vector<int> cycle = {12, 9, 9, 9};
   for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(sizes[i], cycle[i % 4]) << "batch " << i;
   EXPECT_EQ(run.sim().stats().batches, sizes.size());
-  EXPECT_EQ(run.sim().stats().preempted, 0U);
+  EXPECT_EQ(run.sim().stats().dropped(), 0U);
 }
 
 TEST(BatchingTest, ObsNormAndLocalFtRunOneRolloutAtATime) {

@@ -107,31 +107,34 @@ TEST(MethodsTest, UpdatesOnlyAboveTheMarginAndThenByExactlyAlphaSigmaEps) {
     InMemoryBus& bus = run.bus();
     const auto step = static_cast<float>(e.method.alpha * e.method.sigma);
     int accepted = 0, rejected = 0;
+    // what each rollout was for (its announcement) and its return (the simulator's report), as
+    // they pass on the bus: a decision may come before its rollouts are logged
+    std::map<std::uint32_t, protocol::RolloutAnnounce> announced;
+    std::map<std::uint32_t, double> returns;
     bus.Start();
     while (const protocol::Message* next = bus.Peek()) {
+      if (const auto* a = std::get_if<protocol::RolloutAnnounce>(next))
+        announced[a->rollout_id] = *a;
+      if (const auto* r = std::get_if<protocol::RolloutReport>(next))
+        returns[r->rollout_id] = r->ret;
       const auto* d = std::get_if<protocol::DecisionResult>(next);
       if (d == nullptr) {
         bus.DeliverOne();
         continue;
       }
-      // recompute the decision from the returns the coordinator logged
-      // (the coordinator has already begun the next decision: find this one by round and robot)
-      const coord::RunLog& log = run.coordinator().log();
-      std::int64_t index = -1;
-      for (std::size_t k = 0; k < log.decisions.size(); ++k) {
-        if (log.decisions[k].round == d->round && log.decisions[k].robot == d->robot) {
-          index = static_cast<std::int64_t>(k);
-        }
-      }
-      ASSERT_GE(index, 0);
+      // recompute the decision from its rollouts' returns (S = 1: one baseline, M candidates)
       double r0 = 0.0;
-      std::vector<double> rm;
-      for (const auto& rec : log.rollouts) {
-        if (rec.decision != index) continue;
-        if (rec.purpose == Purpose::kBaseline) r0 = rec.report.ret;
-        if (rec.purpose == Purpose::kCandidate) rm.push_back(rec.report.ret);
+      std::vector<double> rm(8, 0.0);
+      int found = 0;
+      for (const auto& [id, a] : announced) {
+        if (a.round != d->round || a.robot != d->robot) continue;
+        ASSERT_EQ(returns.count(id), 1U) << "decided before rollout " << id << " was reported";
+        if (a.purpose == Purpose::kBaseline) r0 = returns[id];
+        if (a.purpose == Purpose::kCandidate)
+          rm.at(static_cast<std::size_t>(a.candidate)) = returns[id];
+        ++found;
       }
-      ASSERT_EQ(rm.size(), 8U);
+      ASSERT_EQ(found, 9);
       const auto best = static_cast<int>(std::max_element(rm.begin(), rm.end()) - rm.begin());
       const bool should = rm[static_cast<std::size_t>(best)] - r0 > tau;
       EXPECT_EQ(d->accepted, should ? best : protocol::kNone);

@@ -231,18 +231,29 @@ TEST(SimServerTest, CountsAndDropsUnexpectedMessages) {
   EXPECT_EQ(sim.stats().dropped_wrong_rollout, 3U);
 }
 
-TEST(SimServerTest, NewerStartPreemptsTheRunningRollout) {
+TEST(SimServerTest, ANewGroupJoinsTheLiveWorldsAtTheNextStep) {
   SimServer sim = MakeServer(Exp("mapping"));
   Outbox out;
   sim.Handle(Start(0, 1, 50), &out);
-  for (int i = 0; i < 4; ++i) sim.Handle(Act(0, 0, i), &out);
+  for (int i = 0; i < 3; ++i) sim.Handle(Act(0, 0, i), &out);
   out.clear();
-  sim.Handle(Start(1, 2, 50), &out);
-  EXPECT_EQ(sim.stats().preempted, 1U);
+  sim.Handle(Start(1, 2, 50), &out);  // during step 0: waits for the step's end
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(sim.live(), 1);
+  sim.Handle(Act(0, 0, 3), &out);
   ASSERT_EQ(out.size(), 4U);
-  EXPECT_EQ(std::get<Observation>(out[0]).rollout_id[0], 1U);
-  EXPECT_EQ(std::get<Observation>(out[0]).step, 0);
-  EXPECT_EQ(sim.state().seed, 2U);
+  const auto& o = std::get<Observation>(out[0]);
+  EXPECT_EQ(o.step, 1);
+  ASSERT_EQ(o.rows, 2);
+  EXPECT_EQ(o.rollout_id[0], 0U);
+  EXPECT_EQ(o.rollout_id[1], 1U);
+  EXPECT_EQ(sim.state(0).t, 1);
+  EXPECT_EQ(sim.state(1).t, 0);  // its own episode starts at its own step 0
+  EXPECT_EQ(sim.state(1).seed, 2U);
+  // actions now answer both rows
+  Action two = Act(0, 1, 0);
+  sim.Handle(two, &out);
+  EXPECT_EQ(sim.stats().dropped_wrong_rollout, 1U);
 }
 
 // answers every batched observation with each row's scripted action (keyed by its rollout)
@@ -359,12 +370,19 @@ TEST(SimServerTest, BatchActionsMustAnswerTheLiveRowsInOrder) {
   big.batch_size = 0;
   sim.Handle(big, &out);
   EXPECT_EQ(sim.stats().dropped_malformed, 3U);
-  // a newer batch preempts both running worlds
+  // a newer group joins the two running worlds at the next step; nothing is abandoned
   RolloutStart next = Start(7, 9, 50);
   next.batch_id = 4;
   sim.Handle(next, &out);
-  EXPECT_EQ(sim.stats().preempted, 2U);
-  EXPECT_EQ(sim.live(), 1);
+  EXPECT_EQ(sim.live(), 2);
+  for (int r = 0; r < 4; ++r) {
+    Action both = Act(0, 0, r);
+    both.rows = 2;
+    both.rollout_id = {0, 1};
+    sim.Handle(both, &out);
+  }
+  EXPECT_EQ(sim.live(), 3);
+  EXPECT_EQ(sim.stats().dropped(), 7U);
 }
 
 }  // namespace
