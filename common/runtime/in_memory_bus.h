@@ -24,7 +24,8 @@ struct BusStats {
 /// one FIFO queue, delivered in order, one message at a time. Routing follows the topics:
 /// RolloutStart and Action to the simulator, Observation to its robot only, team messages to
 /// every robot (in robot order), RolloutReport to the coordinator. Buffers are reused, so a
-/// step allocates nothing once they have grown.
+/// step allocates nothing once they have grown, and a machine writes its messages straight
+/// into the queue (nothing is copied).
 class InMemoryBus {
  public:
   /// The machines must outlive the bus.
@@ -43,7 +44,7 @@ class InMemoryBus {
 
   /// The next message to be delivered, or nullptr.
   const protocol::Message* Peek() const;
-  std::size_t pending() const { return queue_.size() - head_; }
+  std::size_t pending() const { return current_.size() - head_ + next_.size(); }
   const BusStats& stats() const { return stats_; }
 
   /// Called with every message just before it is delivered (tests and tracing); it must not
@@ -58,9 +59,9 @@ class InMemoryBus {
   simserver::SimServer* sim_;
   std::array<robot::RobotAgent*, protocol::kNumRobots> robots_;
   coord::Coordinator* coordinator_;
-  protocol::Outbox queue_;
+  protocol::Outbox current_;  // the round being delivered, from head_ on
   std::size_t head_ = 0;
-  protocol::Outbox outbox_;  // what the machine being delivered to sends
+  protocol::Outbox next_;  // what the machines send meanwhile: the next round
   std::function<void(const protocol::Message&)> observer_;
   BusStats stats_;
 };
