@@ -96,7 +96,7 @@ class Coordinator {
   void Plan(protocol::Outbox* out);
   Pending NextRollout() const;
   void Advance();
-  void Process(const Pending& rollout, protocol::Outbox* out);
+  void Process(const Pending& p, protocol::Outbox* out);
   /// The current decision's evaluations are all reported: decide unless the run is over.
   void MaybeDecide(protocol::Outbox* out);
   void StartDecision(protocol::Outbox* out);

@@ -81,6 +81,12 @@ TEST_F(ConfigErrors, FlagErrorsNameTheFlag) {
   budget.budget = 0;
   EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, budget); }),
             "--budget: 0 is out of range; allowed 1..1000000000000");
+  Overrides batch;
+  batch.max_batch = 17;
+  EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, batch); }),
+            "--max-batch: 17 is out of range; allowed 1..16");
+  EXPECT_EQ(ErrorOfFile("max_batch: 0\n"),
+            File() + ":1:1: field 'max_batch': 0 is out of range; allowed 1..16");
   Overrides ablation;
   ablation.method = "shared";
   ablation.ablation = "m4";

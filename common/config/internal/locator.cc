@@ -61,6 +61,7 @@ std::string FlagName(const std::string& path) {
   if (path == "transport.team_qos") return "--team-qos";
   if (path == "transport.logger_qos") return "--logger-qos";
   if (path == "transport.action_timeout_ms") return "--action-timeout-ms";
+  if (path == "max_batch") return "--max-batch";
   return "--" + path;
 }
 
