@@ -26,7 +26,12 @@ int Run(int argc, char** argv) {
       cli::RegisterRun(app),      cli::RegisterLaunch(app),  cli::RegisterSweep(app),
       cli::RegisterReport(app),   cli::RegisterWire(app),    cli::RegisterQosSweep(app)};
 
-  CLI11_PARSE(app, argc, argv);
+  // --help prints and exits 0; every command-line error exits 2, as documented
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   const std::string command_line = dcada::core::JoinCommandLine(argc, argv);
 
   auto logger = spdlog::stderr_color_mt("dcada");

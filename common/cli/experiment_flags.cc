@@ -1,10 +1,33 @@
 // the flags shared by the commands that build an experiment, registered once
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
+#include <string>
+#include <system_error>
 
 #include "common/cli/commands.h"
 #include "common/cli/subcommand.h"
 
 namespace dcada::cli {
+namespace {
+
+// an unsigned 64-bit value written out in full: CLI11 alone would take -1 or 2^64 and wrap or
+// saturate them to 18446744073709551615
+CLI::Validator WholeNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end) {
+          return "'" + text + "' is not a whole number in [0, 18446744073709551615]";
+        }
+        return {};
+      },
+      "UINT64");
+}
+
+}  // namespace
 
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
                         const std::string& config_flag) {
@@ -15,7 +38,10 @@ void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
   cmd.add_option("--level", flags->level, "heterogeneity level: H0, H1, H2 or H3");
   cmd.add_option("--stress", flags->stress,
                  "observation stress: clean, noise, dropout, delay or combined");
-  if (with_seed) cmd.add_option("--seed", flags->seed, "run seed (episode seeds derive from it)");
+  if (with_seed) {
+    cmd.add_option("--seed", flags->seed, "run seed (episode seeds derive from it)")
+        ->check(WholeNumber());
+  }
 }
 
 void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag) {
@@ -24,7 +50,8 @@ void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag)
                  "method: dcada, shared, obs_norm, random_perturb or local_ft");
   cmd.add_option("--ablation", run->ablation,
                  "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
-  cmd.add_option("--budget", run->budget, "joint environment steps of the run");
+  cmd.add_option("--budget", run->budget, "joint environment steps of the run")
+      ->check(WholeNumber());
   cmd.add_option("--checkpoint", run->checkpoint,
                  "policy checkpoint that every robot loads (default: the shipped checkpoint of "
                  "the environment, or the policy initialised from --seed when there is none)");

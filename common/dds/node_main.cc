@@ -88,7 +88,12 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   }
   app.add_option("--log-level", log_level, "stderr log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  // --help exits 0; a usage error exits 2 (the documented status)
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   auto logger = spdlog::stderr_color_mt("dcada");
   spdlog::set_default_logger(logger);

@@ -198,9 +198,22 @@ TEST(CliTest, RunLaunchAndQosSweepShareTheRunFlags) {
   }
   EXPECT_FALSE(line_of(qos.out, "--base").empty());  // qos-sweep names its config --base
   EXPECT_TRUE(line_of(qos.out, "--config").empty());
-  // qos-sweep keeps its own check of --budget: a CLI11 validation error (exit status 105)
-  EXPECT_EQ(Dcada("qos-sweep --budget 0 --out /nonexistent/x").status, 105);
+  // qos-sweep keeps its own check of --budget: a CLI11 validation error, exit status 2 as
+  // every command-line error
+  EXPECT_EQ(Dcada("qos-sweep --budget 0 --out /nonexistent/x").status, 2);
   EXPECT_EQ(Dcada("run --budget 0 --out /nonexistent/x").status, 2);  // the config's check
+}
+
+TEST(CliTest, EveryCommandLineErrorExitsTwoAndNoValueWrapsAround) {
+  const Result minus = Dcada("run --seed -1 --out /nonexistent/x");
+  EXPECT_EQ(minus.status, 2);
+  EXPECT_NE(minus.out.find("'-1' is not a whole number"), std::string::npos) << minus.out;
+  EXPECT_EQ(Dcada("run --seed 18446744073709551616 --out /nonexistent/x").status, 2);
+  EXPECT_EQ(Dcada("launch --budget -5 --out /nonexistent/x").status, 2);
+  EXPECT_EQ(Dcada("run --no-such-flag").status, 2);
+  EXPECT_EQ(Dcada("no-such-command").status, 2);
+  EXPECT_EQ(Dcada("run --max-batch 17 --out /nonexistent/x").status, 2);
+  EXPECT_EQ(Dcada("--help").status, 0);
 }
 
 }  // namespace
