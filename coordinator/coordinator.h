@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "common/config/experiment.h"
@@ -16,6 +17,9 @@ struct CoordinatorConfig {
   std::uint64_t budget = 0;  ///< joint environment steps
   int horizon = 0;           ///< T
   config::MethodParams method;
+  /// The most rollouts of one batch (1: one rollout at a time). Methods whose robots change
+  /// state within a rollout (obs_norm, local_ft) always run one at a time.
+  int max_batch = 1;
 
   static CoordinatorConfig From(const config::Experiment& experiment);
 };
@@ -32,9 +36,18 @@ int ShortRolloutSteps(int horizon, double fraction);
 
 /// The coordinator as a message-driven state machine (no I/O, no clock, no threads). It owns
 /// the schedule (nominal episodes, adaptation rounds, which robot and candidate each rollout is
-/// for, episode seeds), the budget and the accept/reject decision. It receives nothing but
-/// RolloutReports (scalars): every other message type is rejected at compile time, so it can
-/// never see an observation, an action, a parameter vector or a gradient. It sends team
+/// for, episode seeds), the budget and the accept/reject decision.
+///
+/// Rollouts run side by side: the coordinator keeps up to max_batch rollouts of the sequential
+/// schedule running at once, starting the next one as soon as it needs nothing that is still
+/// running (a DC-Ada decision waits for its evaluations only; the transforms a running rollout
+/// uses stay as they were when it was announced) and fits the remaining budget at full length
+/// with everything in flight (a rollout that does not fit waits until nothing runs, then is
+/// cut to the budget), so every rollout runs exactly as it would one at a time. Reports are
+/// logged in schedule order, so the log, the budget accounting, the broadcast returns and the
+/// decisions are those of the sequential schedule whatever max_batch and the timing. It receives
+/// nothing but RolloutReports (scalars): every other message type is rejected at compile time, so
+/// it can never see an observation, an action, a parameter vector or a gradient. It sends team
 /// messages (announcements, scalar returns, decisions, events) and RolloutStarts.
 class Coordinator {
  public:
@@ -59,6 +72,10 @@ class Coordinator {
 
  private:
   enum class Schedule { kNominalOnly, kDcAda, kRandomPerturb, kLocalFt };
+  /// What the schedule does next: a nominal episode, an evaluation rollout of the current
+  /// decision, a gradient rollout, the decision (once its evaluations are reported) or the
+  /// perturbation (sent just before the next rollout starts).
+  enum class Next { kNominal, kEvaluation, kGradient, kDecide, kPerturb };
 
   struct Pending {
     std::uint32_t rollout_id = 0;
@@ -68,16 +85,21 @@ class Coordinator {
     std::uint32_t round = 0;
     std::uint32_t repeat = 0;
     std::uint64_t seed = 0;
-    std::int32_t length = 0;     ///< the rollout's nominal length (T or Tc)
-    std::int32_t max_steps = 0;  ///< its length cut to the remaining budget
+    std::int32_t length = 0;        ///< the rollout's nominal length (T or Tc)
+    std::int32_t max_steps = 0;     ///< its length cut to the remaining budget
+    std::int32_t prefix_steps = 0;  ///< the report's discounted prefix (0: none)
+    std::int64_t decision = -1;     ///< index into RunLog::decisions (evaluations)
+    bool reported = false;
+    protocol::RolloutReport report;
   };
 
-  void Launch(const Pending& rollout, std::int32_t prefix_steps, protocol::Outbox* out);
-  void LaunchNominal(protocol::Outbox* out);
-  void AfterNominal(const RolloutRecord& rec, protocol::Outbox* out);
+  void Plan(protocol::Outbox* out);
+  Pending NextRollout() const;
+  void Advance();
+  void Process(const Pending& p, protocol::Outbox* out);
+  /// The current decision's evaluations are all reported: decide unless the run is over.
+  void MaybeDecide(protocol::Outbox* out);
   void StartDecision(protocol::Outbox* out);
-  void LaunchEvaluation(protocol::Outbox* out);
-  void AfterEvaluation(const RolloutRecord& rec, protocol::Outbox* out);
   void Decide(protocol::Outbox* out);
   void Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
                  protocol::Outbox* out);
@@ -85,6 +107,7 @@ class Coordinator {
                  std::int32_t count, protocol::Outbox* out);
   void Finish(protocol::Outbox* out);
   std::uint64_t EvaluationSeed(std::int32_t candidate, std::uint32_t repeat) const;
+  bool Due(std::uint64_t nominal_episodes) const;
 
   CoordinatorConfig config_;
   Schedule schedule_;
@@ -93,17 +116,28 @@ class Coordinator {
   int candidates_;  // M
   int eval_seeds_;  // S
   double gamma_;
+  int max_batch_;
   bool started_ = false;
   bool finished_ = false;
-  bool pending_active_ = false;
-  Pending pending_;
+  // the rollouts started and not yet logged, in schedule order (front: the next to log)
+  std::deque<Pending> started_rollouts_;
+  int running_ = 0;                   // started, not yet reported
+  std::uint64_t unlogged_steps_ = 0;  // max_steps of every rollout started and not yet logged
+  std::uint32_t next_batch_id_ = 0;
   std::uint32_t next_rollout_id_ = 0;
   std::uint32_t next_seq_ = 0;
+  // the schedule's cursor: what comes after the rollouts already started
+  Next next_ = Next::kNominal;
+  std::uint64_t planned_nominal_ = 0;  // nominal episodes started
   // the current DC-Ada decision
+  bool decision_started_ = false;
   std::uint32_t round_ = 0;
   std::int32_t decision_robot_ = 0;
-  int eval_slot_ = 0;                // (candidate + 1) * S + repeat
-  std::vector<double> return_sums_;  // per candidate + 1 (0: baseline)
+  int eval_slot_ = 0;                 // (candidate + 1) * S + repeat of the next evaluation
+  int eval_reported_ = 0;             // the current decision's evaluations reported
+  std::vector<double> eval_returns_;  // per slot, summed in slot order by Decide
+  std::vector<double> sums_;          // Decide's scratch: per candidate + 1 (0: baseline)
+  std::vector<Pending> group_;        // the rollouts Plan starts together
   RunLog log_;
   CoordinatorStats stats_;
 };

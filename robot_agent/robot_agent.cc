@@ -29,13 +29,15 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
       sigma_(static_cast<float>(config.method.sigma)),
       step_(static_cast<float>(config.method.alpha * config.method.sigma)),
       transform_(policy.arch().obs_dim),
-      candidate_(policy.arch().obs_dim),
+      candidate_(static_cast<std::size_t>(std::max(candidates_, 0)),
+                 nn::Transform(policy.arch().obs_dim)),
       normalizer_(policy.arch().obs_dim),
       perturb_rng_(config.run_seed, core::Stream::kPerturb,
                    static_cast<std::uint64_t>(config.robot)),
       action_rng_(config.run_seed, core::Stream::kAction, static_cast<std::uint64_t>(config.robot)),
       input_(static_cast<std::size_t>(policy.arch().obs_dim)),
-      hat_(static_cast<std::size_t>(policy.arch().obs_dim)) {
+      inputs_(static_cast<std::size_t>(protocol::kMaxBatch * policy.arch().obs_dim)) {
+  policy_.ReserveBatch(protocol::kMaxBatch);
   if (config.robot < 0 || config.robot >= protocol::kNumRobots) {
     std::string msg = "robot index ";
     msg.append(std::to_string(config.robot)).append(" is outside [0, 4)");
@@ -44,6 +46,8 @@ RobotAgent::RobotAgent(const RobotConfig& config, const nn::Policy& policy)
   if (policy.arch().obs_dim > protocol::kMaxObsDim) {
     throw std::invalid_argument("policy obs_dim exceeds protocol::kMaxObsDim");
   }
+  // the announced rollouts of the running batch and of the next one
+  bound_.reserve(4 * static_cast<std::size_t>(protocol::kMaxBatch));
   const Eigen::Index p = transform_.num_params();
   noise_ = Eigen::MatrixXf::Zero(p, std::max(candidates_, 0));
   scratch_noise_ = Eigen::VectorXf::Zero(p);
@@ -75,58 +79,105 @@ void RobotAgent::Handle(const protocol::Observation& obs, protocol::Outbox* out)
     ++stats_.dropped_idle;
     return;
   }
-  if (obs.dim != policy_.arch().obs_dim) {
+  if (obs.dim != policy_.arch().obs_dim || obs.rows < 1 || obs.rows > protocol::kMaxBatch) {
     ++stats_.dropped_malformed;
     return;
   }
-  // an observation of a rollout not yet announced waits for its announcement
-  if (!has_rollout_ || obs.rollout_id > rollout_id_) {
-    if (deferred_) ++stats_.dropped_stale;
-    deferred_ = obs;
-    ++stats_.observations_deferred;
+  Receive(obs, /*retry=*/false, out);
+}
+
+const RobotAgent::Binding* RobotAgent::Find(std::uint32_t rollout_id) const {
+  for (const Binding& b : bound_) {
+    if (b.rollout_id == rollout_id) return &b;
+  }
+  return nullptr;
+}
+
+void RobotAgent::Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out) {
+  if (obs.step < next_step_) {
+    ++stats_.dropped_stale;
     return;
   }
-  if (obs.rollout_id < rollout_id_ || obs.step < next_step_) {
-    ++stats_.dropped_stale;
+  // every row's rollout must be announced: a newer one waits for its announcement, an older one
+  // (no longer bound) is stale
+  for (int k = 0; k < obs.rows; ++k) {
+    const std::uint32_t id = obs.rollout_id[static_cast<std::size_t>(k)];
+    if (Find(id) != nullptr) continue;
+    if (!newest_announced_ || id > *newest_announced_) {
+      if (!retry) {
+        if (deferred_) ++stats_.dropped_stale;  // only the newest early observation waits
+        ++stats_.observations_deferred;
+      }
+      deferred_ = obs;
+    } else {
+      ++stats_.dropped_stale;
+    }
     return;
   }
   Act(obs, out);
 }
 
 void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
-  // own observation -> (normalise) -> g_phi -> frozen policy
-  std::copy(obs.values.begin(), obs.values.begin() + obs.dim, input_.begin());
-  if (config_.method.normalize_obs) {
-    // statistics learn from nominal episodes only, so all rollouts of a decision (or a gradient
-    // rollout and its CRN baseline) see the same normalisation
-    if (purpose_ == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
-    normalizer_.Normalize(input_.data());
-  }
-  const float* x = input_.data();
-  if (uses_transform_) {
-    active_->Apply(x, hat_.data());
-    x = hat_.data();
-  }
+  // a rollout older than the newest row that is no longer a row has ended (worlds only leave,
+  // and new ones join with newer ids)
+  const auto* ids = obs.rollout_id.data();
+  const std::uint32_t newest = ids[obs.rows - 1];
+  std::erase_if(bound_, [&](const Binding& b) {
+    return b.rollout_id < newest && !std::binary_search(ids, ids + obs.rows, b.rollout_id);
+  });
   protocol::Action& action =
       std::get<protocol::Action>(out->emplace_back(std::in_place_type<protocol::Action>));
-  action.rollout_id = rollout_id_;
+  action.batch_id = obs.batch_id;
   action.step = obs.step;
   action.robot = config_.robot;
-  if (purpose_ == protocol::Purpose::kGradient && tuner_ != nullptr) {
-    // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
-    const nn::PolicyOutput po = policy_.Forward(x);
-    const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
-    tuner_->Record(input_.data(), s.u);
-    action.a[0] = s.action[0];
-    action.a[1] = s.action[1];
-  } else {
-    policy_.Act(x, action.a.data());
+  action.rows = obs.rows;
+  // each row: own observation -> (normalise) -> g_phi of its rollout -> the policy's input
+  const int dim = obs.dim;
+  bool sampled = false;
+  for (int k = 0; k < obs.rows; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const Binding& b = *Find(obs.rollout_id[uk]);
+    action.rollout_id[uk] = b.rollout_id;
+    const float* row = obs.row(k);
+    std::copy(row, row + dim, input_.begin());
+    if (config_.method.normalize_obs) {
+      // statistics learn from nominal episodes only, so all rollouts of a decision (or a
+      // gradient rollout and its CRN baseline) see the same normalisation
+      if (b.purpose == protocol::Purpose::kNominal) normalizer_.Update(input_.data());
+      normalizer_.Normalize(input_.data());
+    }
+    float* x = inputs_.data() + uk * static_cast<std::size_t>(dim);
+    if (uses_transform_) {
+      b.transform->Apply(input_.data(), x);
+    } else {
+      std::copy(input_.begin(), input_.end(), x);
+    }
+    if (b.purpose == protocol::Purpose::kGradient && tuner_ != nullptr) {
+      // gradient rollouts sample u ~ N(mean, sigma) and record it with the transform's input
+      const nn::PolicyOutput po = policy_.Forward(x);
+      const nn::TanhSample s = nn::Sample(po.mean, po.log_std, action_rng_);
+      tuner_->Record(input_.data(), s.u);
+      action.a[2 * uk] = s.action[0];
+      action.a[2 * uk + 1] = s.action[1];
+      sampled = true;
+    }
   }
+  // the frozen policy for every row at once (each row's bits are those of one Act); rows with
+  // a sampled action (gradient rollouts, which run alone) are left as they are
+  if (!sampled) {
+    policy_.ActBatch(inputs_.data(), obs.rows, dim, action.a.data());
+  } else {
+    for (int k = 0; k < obs.rows; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (Find(obs.rollout_id[uk])->purpose == protocol::Purpose::kGradient) continue;
+      policy_.Act(inputs_.data() + uk * static_cast<std::size_t>(dim), action.a.data() + 2 * uk);
+    }
+  }
+  stats_.actions_sent += static_cast<std::uint64_t>(obs.rows);
   // a later step than expected: the observations between were lost (a best-effort world
   // channel); the simulator has applied its fallback for them
   stats_.steps_skipped += static_cast<std::uint64_t>(obs.step - next_step_);
   next_step_ = obs.step + 1;
-  ++stats_.actions_sent;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -187,17 +238,21 @@ void RobotAgent::Apply(const TeamMessage& msg, protocol::Outbox* out) {
 }
 
 void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* out) {
-  has_rollout_ = true;
-  rollout_id_ = msg.rollout_id;
-  purpose_ = msg.purpose;
-  next_step_ = 0;
-  active_ = &transform_;
+  if (newest_announced_ && msg.rollout_id <= *newest_announced_) {
+    ++stats_.dropped_malformed;  // rollout ids increase
+    return;
+  }
+  Binding b;
+  b.rollout_id = msg.rollout_id;
+  b.purpose = msg.purpose;
+  b.transform = &transform_;
   // the deciding robot evaluates phi + sigma * eps_m; every other robot keeps its phi
   if (msg.purpose == protocol::Purpose::kCandidate && msg.robot == config_.robot) {
     if (deciding_ && msg.candidate >= 0 && msg.candidate < candidates_) {
-      candidate_.mutable_params() = transform_.params();
-      AddScaled(sigma_, noise_.col(msg.candidate), &candidate_.mutable_params());
-      active_ = &candidate_;
+      nn::Transform& c = candidate_[static_cast<std::size_t>(msg.candidate)];
+      c.mutable_params() = transform_.params();
+      AddScaled(sigma_, noise_.col(msg.candidate), &c.mutable_params());
+      b.transform = &c;
     } else {
       ++stats_.dropped_malformed;
     }
@@ -206,17 +261,17 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
     tuner_->Clear();
     gradient_rollout_ = msg.rollout_id;
   }
+  if (bound_.size() == bound_.capacity()) {
+    bound_.erase(bound_.begin());  // far more announced rollouts than can run
+    ++stats_.dropped_stale;
+  }
+  bound_.push_back(b);
+  newest_announced_ = msg.rollout_id;
   // an observation that came early
   if (deferred_) {
     const protocol::Observation obs = *deferred_;
     deferred_.reset();
-    if (obs.rollout_id == rollout_id_ && obs.step >= next_step_) {
-      Act(obs, out);
-    } else if (obs.rollout_id > rollout_id_) {
-      deferred_ = obs;
-    } else {
-      ++stats_.dropped_stale;
-    }
+    Receive(obs, /*retry=*/true, out);
   }
 }
 
@@ -235,6 +290,7 @@ void RobotAgent::Apply(const protocol::RolloutReturn& msg, protocol::Outbox* /*o
   } else if (return_count_ > 0) {
     baseline = return_sum_ / static_cast<double>(return_count_);
   }
+  KeepRunningTransform();
   stats_.gradient_updates +=
       static_cast<std::uint64_t>(tuner_->Update(&transform_, msg.value - baseline));
   return_sum_ += msg.value;
@@ -253,6 +309,7 @@ void RobotAgent::Apply(const protocol::DecisionResult& msg, protocol::Outbox* /*
   deciding_ = false;
   if (msg.accepted >= 0 && msg.accepted < candidates_) {
     // phi_i += alpha * sigma * eps_m*
+    KeepRunningTransform();
     AddScaled(step_, noise_.col(msg.accepted), &transform_.mutable_params());
     ++stats_.accepted_updates;
   } else if (msg.accepted != protocol::kNone) {
@@ -280,13 +337,15 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
     case protocol::EventKind::kPerturb:
       if (!uses_transform_) return;
       DrawNoise(scratch_noise_);
+      KeepRunningTransform();
       AddScaled(sigma_, scratch_noise_, &transform_.mutable_params());
       ++stats_.perturbations;
       return;
     case protocol::EventKind::kRunEnd:
       in_run_ = false;
       ended_ = true;
-      has_rollout_ = false;
+      bound_.clear();
+      newest_announced_.reset();
       deferred_.reset();
       held_.clear();
       return;
@@ -299,7 +358,7 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
 void RobotAgent::ResetRun() {
   // every per-run state back to its start: phi = 0, statistics, optimiser, streams
   transform_.mutable_params().setZero();
-  candidate_.mutable_params().setZero();
+  for (nn::Transform& c : candidate_) c.mutable_params().setZero();
   normalizer_.Reset();
   if (tuner_ != nullptr) {
     tuner_->Clear();
@@ -308,14 +367,38 @@ void RobotAgent::ResetRun() {
   const auto r = static_cast<std::uint64_t>(config_.robot);
   perturb_rng_ = core::Rng(config_.run_seed, core::Stream::kPerturb, r);
   action_rng_ = core::Rng(config_.run_seed, core::Stream::kAction, r);
-  has_rollout_ = false;
+  bound_.clear();
+  newest_announced_.reset();
   next_step_ = 0;
-  active_ = &transform_;
   deciding_ = false;
   gradient_rollout_.reset();
   crn_baseline_.reset();
   return_sum_ = 0.0;
   return_count_ = 0;
+}
+
+void RobotAgent::KeepRunningTransform() {
+  // rollouts announced with the current phi keep running with it: they move to a copy
+  const bool used = std::any_of(bound_.begin(), bound_.end(),
+                                [&](const Binding& b) { return b.transform == &transform_; });
+  if (!used) return;
+  nn::Transform* copy = nullptr;
+  for (const std::unique_ptr<nn::Transform>& t : kept_) {
+    const bool in_use = std::any_of(bound_.begin(), bound_.end(),
+                                    [&](const Binding& b) { return b.transform == t.get(); });
+    if (!in_use) {
+      copy = t.get();
+      break;
+    }
+  }
+  if (copy == nullptr) {
+    kept_.push_back(std::make_unique<nn::Transform>(transform_.obs_dim()));
+    copy = kept_.back().get();
+  }
+  copy->mutable_params() = transform_.params();
+  for (Binding& b : bound_) {
+    if (b.transform == &transform_) b.transform = copy;
+  }
 }
 
 void RobotAgent::DrawNoise(Eigen::Ref<Eigen::VectorXf> noise) {

@@ -51,6 +51,8 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"accepted_updates", c.accepted_updates},
           {"perturbations", c.perturbations},
           {"steps", c.steps},
+          {"batches", c.batches},
+          {"lock_steps", c.lock_steps},
           {"fallback_actions", c.fallback_actions},
           {"late_actions", c.late_actions},
           {"steps_skipped", c.steps_skipped},
@@ -86,7 +88,12 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   }
   app.add_option("--log-level", log_level, "stderr log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  // --help exits 0; a usage error exits 2 (the documented status)
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   auto logger = spdlog::stderr_color_mt("dcada");
   spdlog::set_default_logger(logger);

@@ -1,5 +1,6 @@
 #include "common/nn/policy.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -12,6 +13,13 @@ namespace dcada::nn {
 namespace {
 
 using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Eigen::Index;
+using Packet = Eigen::internal::packet_traits<float>::type;
+constexpr Index kPacket = Eigen::internal::packet_traits<float>::size;
+// a tile of the batched layers: kTileOut packets of outputs for kTileRows rows, 24 accumulators
+// (of AVX-512's 32 registers); measured against 4 x 4, 2 x 8 and 3 x 6 at B = 4..16
+constexpr int kTileOut = 4;
+constexpr int kTileRows = 6;
 
 constexpr std::array<const char*, 8> kTensorNames = {"l1.w",   "l1.b",   "l2.w",      "l2.b",
                                                      "mean.w", "mean.b", "log_std.w", "log_std.b"};
@@ -99,6 +107,124 @@ void ReluInPlace(Eigen::VectorXf& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = v[i] > 0.0F ? v[i] : 0.0F;
 }
 
+void ReluInPlace(float* v, Index n) {
+  for (Index i = 0; i < n; ++i) v[i] = v[i] > 0.0F ? v[i] : 0.0F;
+}
+
+// The batched dense layer. Output element i of row r is summed exactly as Eigen 3.4's
+// column-major matrix-vector product (general_matrix_vector_product, ColMajor) sums it in
+// Forward: the input columns are cut into blocks (all of them when there are fewer than 128,
+// else 16 at a time); per block a fused multiply-add chain over k in order starts from zero, and
+// the block's sum is added to the result, which starts at the bias. Every element has its own
+// lane, so the result does not depend on how rows and outputs are grouped into tiles: a row gives
+// the same bits alone, in any batch and at any position. What batching buys is the weight tile:
+// it is loaded once for up to kTileRows rows instead of once per row.
+// The order is Eigen's, not ours: nn_policy_batch_test compares the bits with Forward, so an
+// Eigen release that sums differently fails there instead of changing results silently.
+Index GemvColumnBlock(Index out, Index in) {
+  if (in < 128) return in;
+  return out * Index{sizeof(float)} < 32000 ? 16 : 4;
+}
+
+// res_r[i, i + NP packets) += sum over k in [k0, k1) of w(i.., k) x_r[k] for NR rows r
+template <int NP, int NR>
+void DenseTile(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+               Index x_stride, float* res, Index res_stride) {
+  using Eigen::internal::pmadd;
+  // plain arrays: std::array would drop the vector type's alignment attribute
+  // (the unroll pragmas keep the accumulators in registers; GCC otherwise spills them)
+  Packet acc[static_cast<std::size_t>(NP * NR)];
+#pragma GCC unroll 32
+  for (int a = 0; a < NP * NR; ++a) acc[a] = Eigen::internal::pset1<Packet>(0.0F);
+  for (Index k = k0; k < k1; ++k) {
+    Packet wk[static_cast<std::size_t>(NP)];
+#pragma GCC unroll 8
+    for (int p = 0; p < NP; ++p) {
+      wk[p] = Eigen::internal::ploadu<Packet>(w + k * ld + i + p * kPacket);
+    }
+#pragma GCC unroll 8
+    for (int r = 0; r < NR; ++r) {
+      const Packet xr = Eigen::internal::pset1<Packet>(x[r * x_stride + k]);
+#pragma GCC unroll 8
+      for (int p = 0; p < NP; ++p) {
+        Packet& a = acc[r * NP + p];
+        a = pmadd(wk[p], xr, a);
+      }
+    }
+  }
+#pragma GCC unroll 8
+  for (int r = 0; r < NR; ++r) {
+#pragma GCC unroll 8
+    for (int p = 0; p < NP; ++p) {
+      float* dst = res + r * res_stride + i + p * kPacket;
+      Eigen::internal::pstoreu(
+          dst, Eigen::internal::padd(Eigen::internal::ploadu<Packet>(dst), acc[r * NP + p]));
+    }
+  }
+}
+
+// DenseTile for the last `left` (< NR) rows of a batch
+template <int NP, int NR>
+void DenseTileRemainder(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+                        Index x_stride, Index left, float* res, Index res_stride) {
+  if constexpr (NR > 1) {
+    if (left == NR - 1) {
+      DenseTile<NP, NR - 1>(w, ld, i, k0, k1, x, x_stride, res, res_stride);
+    } else {
+      DenseTileRemainder<NP, NR - 1>(w, ld, i, k0, k1, x, x_stride, left, res, res_stride);
+    }
+  }
+}
+
+// DenseTile over all rows: groups of NR, then the remainder
+template <int NP, int NR>
+void DenseTileRows(const float* w, Index ld, Index i, Index k0, Index k1, const float* x,
+                   Index x_stride, Index rows, float* res, Index res_stride) {
+  Index r = 0;
+  for (; r + NR <= rows; r += NR) {
+    DenseTile<NP, NR>(w, ld, i, k0, k1, x + r * x_stride, x_stride, res + r * res_stride,
+                      res_stride);
+  }
+  DenseTileRemainder<NP, NR>(w, ld, i, k0, k1, x + r * x_stride, x_stride, rows - r,
+                             res + r * res_stride, res_stride);
+}
+
+// res_r += w x_r for `rows` rows (row r of x at x + r x_stride, its result column at
+// res + r res_stride); w.rows() must be a multiple of kPacket
+void DenseBatch(const Matrix& w, const float* x, Index x_stride, Index rows, float* res,
+                Index res_stride) {
+  const Index out = w.rows();
+  const Index in = w.cols();
+  const Index block = GemvColumnBlock(out, in);
+  for (Index k0 = 0; k0 < in; k0 += block) {
+    const Index k1 = std::min(k0 + block, in);
+    Index i = 0;
+    for (; i + kTileOut * kPacket <= out; i += kTileOut * kPacket) {
+      DenseTileRows<kTileOut, kTileRows>(w.data(), out, i, k0, k1, x, x_stride, rows, res,
+                                         res_stride);
+    }
+    for (; i < out; i += kPacket) {
+      DenseTileRows<1, kTileRows>(w.data(), out, i, k0, k1, x, x_stride, rows, res, res_stride);
+    }
+  }
+}
+
+void CheckBatch(const PolicyArch& arch, int rows, int stride) {
+  if (rows < 0)
+    throw std::invalid_argument("policy batch rows must be >= 0, got " + std::to_string(rows));
+  if (stride < arch.obs_dim) {
+    throw std::invalid_argument("policy batch stride " + std::to_string(stride) +
+                                " is shorter than obs_dim " + std::to_string(arch.obs_dim));
+  }
+}
+
+// The tiles need whole packets of outputs; any other width takes the per-row path, and so does
+// a single row, for which Forward's GEMV (eight packets in flight) is the faster kernel. Both
+// paths give the same bits.
+bool UseBatchKernel(const PolicyArch& arch, int rows) {
+  return rows > 1 && arch.hidden % kPacket == 0;
+}
+
 }  // namespace
 
 Policy::Policy(const PolicyArch& arch) : arch_(arch) {
@@ -145,21 +271,68 @@ PolicyOutput Policy::Forward(const float* obs) const {
   h2_ = b2_;
   h2_.noalias() += w2_ * h1_;
   ReluInPlace(h2_);
-
-  // heads; log-std clamped to the architecture's range
-  PolicyOutput out;
-  out.mean = bm_;
-  out.mean.noalias() += wm_.transpose() * h2_;
-  out.log_std = bs_;
-  out.log_std.noalias() += ws_.transpose() * h2_;
-  out.log_std = out.log_std.cwiseMax(arch_.log_std_min).cwiseMin(arch_.log_std_max);
-  return out;
+  return Heads(h2_.data());
 }
 
 void Policy::Act(const float* obs, float* action) const {
   const PolicyOutput out = Forward(obs);
   action[0] = std::tanh(out.mean[0]);
   action[1] = std::tanh(out.mean[1]);
+}
+
+void Policy::ReserveBatch(int rows) const {
+  if (h1b_.cols() >= rows) return;
+  h1b_.resize(arch_.hidden, rows);
+  h2b_.resize(arch_.hidden, rows);
+}
+
+void Policy::HiddenBatch(const float* obs, int rows, int stride) const {
+  ReserveBatch(rows);
+  const Index hid = arch_.hidden;
+  // as in Forward, each layer starts at its bias and adds the product
+  h1b_.leftCols(rows).colwise() = b1_;
+  DenseBatch(w1_, obs, stride, rows, h1b_.data(), hid);
+  ReluInPlace(h1b_.data(), hid * rows);
+  h2b_.leftCols(rows).colwise() = b2_;
+  DenseBatch(w2_, h1b_.data(), hid, rows, h2b_.data(), hid);
+  ReluInPlace(h2b_.data(), hid * rows);
+}
+
+PolicyOutput Policy::Heads(const float* h2) const {
+  // row-major matrix-vector products (2 x hidden each, 1% of the work), per row also in the
+  // batched calls; log-std clamped to the architecture's range
+  const Eigen::Map<const Vector> h(h2, arch_.hidden);
+  PolicyOutput out;
+  out.mean = bm_;
+  out.mean.noalias() += wm_.transpose() * h;
+  out.log_std = bs_;
+  out.log_std.noalias() += ws_.transpose() * h;
+  out.log_std = out.log_std.cwiseMax(arch_.log_std_min).cwiseMin(arch_.log_std_max);
+  return out;
+}
+
+void Policy::ForwardBatch(const float* obs, int rows, int stride, PolicyOutput* out) const {
+  CheckBatch(arch_, rows, stride);
+  if (!UseBatchKernel(arch_, rows)) {
+    for (int r = 0; r < rows; ++r) out[r] = Forward(obs + std::ptrdiff_t{r} * stride);
+    return;
+  }
+  HiddenBatch(obs, rows, stride);
+  for (int r = 0; r < rows; ++r) out[r] = Heads(h2b_.col(r).data());
+}
+
+void Policy::ActBatch(const float* obs, int rows, int stride, float* actions) const {
+  CheckBatch(arch_, rows, stride);
+  if (!UseBatchKernel(arch_, rows)) {
+    for (int r = 0; r < rows; ++r) Act(obs + std::ptrdiff_t{r} * stride, actions + 2 * r);
+    return;
+  }
+  HiddenBatch(obs, rows, stride);
+  for (int r = 0; r < rows; ++r) {
+    const PolicyOutput out = Heads(h2b_.col(r).data());
+    actions[2 * r] = std::tanh(out.mean[0]);
+    actions[2 * r + 1] = std::tanh(out.mean[1]);
+  }
 }
 
 std::vector<NamedTensor> Policy::Tensors() const {
