@@ -151,9 +151,9 @@ TEST(Wire, ObservationsAndActionsOfTheWrongShapeAreMalformed) {
     return FromWire(w, &back);
   };
   EXPECT_TRUE(obs(2, 70, 140));
-  EXPECT_FALSE(obs(2, 70, 139));                     // not rows x dim values
-  EXPECT_FALSE(obs(0, 70, 0));                       // no row
-  EXPECT_FALSE(obs(17, 70, 17 * 70));                // more rows than a batch holds
+  EXPECT_FALSE(obs(2, 70, 139));                       // not rows x dim values
+  EXPECT_FALSE(obs(0, 70, 0));                         // no row
+  EXPECT_FALSE(obs(17, 70, 17 * 70));                  // more rows than a batch holds
   EXPECT_FALSE(obs(1, protocol::kMaxObsDim + 1, 81));  // a row longer than an observation
   EXPECT_FALSE(obs(1, 0, 0));
   auto act = [&](std::uint32_t rows, std::uint32_t n) {

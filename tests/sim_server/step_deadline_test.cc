@@ -116,7 +116,7 @@ class FallbackTest : public ::testing::TestWithParam<bool> {
         deadline_(Timeouts(50ms), kT0) {
     protocol::RolloutStart start;
     start.rollout_id = 1;
-  start.batch_id = 1;
+    start.batch_id = 1;
     start.batch_id = 1;
     start.episode_seed = 77;
     start.max_steps = 20;
