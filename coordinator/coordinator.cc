@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/core/rng.h"
 
@@ -80,7 +82,6 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
   // observation statistics learn from every step, and a gradient rollout's update changes the
   // next rollout's transform: these methods run one rollout at a time
   if (m.normalize_obs || schedule_ == Schedule::kLocalFt) max_batch_ = 1;
-  group_.reserve(static_cast<std::size_t>(protocol::kMaxBatch));
 }
 
 void Coordinator::Start(protocol::Outbox* out) {
@@ -249,7 +250,7 @@ Coordinator::Pending Coordinator::NextRollout() const {
 void Coordinator::Plan(protocol::Outbox* out) {
   // start the schedule's next rollouts while they need nothing still running, fit the budget
   // and max_batch; they go to the simulator as one group
-  group_.clear();
+  std::size_t group = 0;
   while (!finished_ && running_ < max_batch_ && next_ != Next::kDecide) {
     Pending p = NextRollout();
     const std::uint64_t remaining = config_.budget - log_.steps_used;
@@ -283,15 +284,17 @@ void Coordinator::Plan(protocol::Outbox* out) {
     started_rollouts_.push_back(p);
     unlogged_steps_ += static_cast<std::uint64_t>(p.max_steps);
     ++running_;
-    group_.push_back(p);
+    ++group;
     Advance();
     // the rollout cut to the budget is the run's last; a gradient update follows its rollout
     if (!fits || p.purpose == protocol::Purpose::kGradient) break;
   }
-  if (group_.empty()) return;
-  const auto size = static_cast<std::int32_t>(group_.size());
+  if (group == 0) return;
+  // the group is the newest of the rollouts not yet logged
   const std::uint32_t batch_id = next_batch_id_++;
-  for (const Pending& p : group_) {
+  for (auto it = started_rollouts_.end() - static_cast<std::ptrdiff_t>(group);
+       it != started_rollouts_.end(); ++it) {
+    const Pending& p = *it;
     protocol::RolloutStart st;
     st.rollout_id = p.rollout_id;
     st.episode_seed = p.seed;
@@ -299,7 +302,7 @@ void Coordinator::Plan(protocol::Outbox* out) {
     st.prefix_steps = p.prefix_steps;
     st.gamma = gamma_;
     st.batch_id = batch_id;
-    st.batch_size = size;
+    st.batch_size = static_cast<std::int32_t>(group);
     out->emplace_back(st);
   }
 }
@@ -362,21 +365,20 @@ std::uint64_t Coordinator::EvaluationSeed(std::int32_t candidate, std::uint32_t 
 
 void Coordinator::Decide(protocol::Outbox* out) {
   // R_m: the returns summed in slot order (S baseline rollouts, then S per candidate)
-  sums_.assign(static_cast<std::size_t>(candidates_ + 1), 0.0);
+  std::vector<double> sums(static_cast<std::size_t>(candidates_ + 1), 0.0);
   for (std::size_t slot = 0; slot < eval_returns_.size(); ++slot) {
-    sums_[slot / static_cast<std::size_t>(eval_seeds_)] += eval_returns_[slot];
+    sums[slot / static_cast<std::size_t>(eval_seeds_)] += eval_returns_[slot];
   }
   // m* = argmax_m R_m (ties: the lowest m); accept iff R_m* - R0 > tau (or always_best)
   const auto s = static_cast<double>(eval_seeds_);
-  const double r0 = sums_[0] / s;
+  const double r0 = sums[0] / s;
   std::int32_t best = 0;
   for (std::int32_t m = 1; m < candidates_; ++m) {
-    if (sums_[static_cast<std::size_t>(m + 1)] / s >
-        sums_[static_cast<std::size_t>(best + 1)] / s) {
+    if (sums[static_cast<std::size_t>(m + 1)] / s > sums[static_cast<std::size_t>(best + 1)] / s) {
       best = m;
     }
   }
-  const double r_best = sums_[static_cast<std::size_t>(best + 1)] / s;
+  const double r_best = sums[static_cast<std::size_t>(best + 1)] / s;
   const bool accept = config_.method.always_accept || r_best - r0 > config_.method.accept_margin;
   DecisionRecord& d = log_.decisions.back();
   d.baseline_return = r0;

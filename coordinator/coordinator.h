@@ -136,8 +136,6 @@ class Coordinator {
   int eval_slot_ = 0;                 // (candidate + 1) * S + repeat of the next evaluation
   int eval_reported_ = 0;             // the current decision's evaluations reported
   std::vector<double> eval_returns_;  // per slot, summed in slot order by Decide
-  std::vector<double> sums_;          // Decide's scratch: per candidate + 1 (0: baseline)
-  std::vector<Pending> group_;        // the rollouts Plan starts together
   RunLog log_;
   CoordinatorStats stats_;
 };

@@ -4,7 +4,7 @@
 #   deploy/bench_batched.sh [BUDGET] [METHOD...]      (default 200000; all five methods)
 # For each method runs `dcada run` and `dcada launch` with --max-batch 1 and 16 on mapping H3,
 # seed 0, checks that the four episodes.jsonl are identical, and prints one Markdown table:
-# joint steps/s, round trips (simulator batch steps) per joint step and, when this machine can
+# joint steps/s, round trips (the distributed simulator's steps) per joint step and, when this machine can
 # capture on lo (root or CAP_NET_RAW; DCADA_BENCH_CAPTURE=0 turns it off), RTPS bytes on the
 # wire per joint step (world channel and all channels, from `dcada wire`).
 set -euo pipefail
@@ -46,9 +46,10 @@ for m in methods:
             d = "%s/%s/%s-%d" % (out, m, runtime, b)
             s = load(d + "/summary.json")
             steps = s["steps_used"]
-            sim = load("%s/%s/launch-%d/proc/sim_server.json" % (out, m, b))
-            trips = sim["counters"]["lock_steps"] / steps
-            world = total = "-"
+            trips = world = total = "-"
+            sim = load(d + "/proc/sim_server.json") if runtime == "launch" else None
+            if sim:
+                trips = "%.3f" % (sim["counters"]["lock_steps"] / steps)
             w = load(d + "/wire.json") if runtime == "launch" else None
             if w:
                 ch = w["channels"]
@@ -56,7 +57,7 @@ for m in methods:
                 world = "%.0f" % (rtps(["observation", "action", "rollout_start", "world_other"]) / steps)
                 total = "%.0f" % (rtps([n for n in ch if n != "non_rtps"]) / steps)
             name = "in-process" if runtime == "run" else "distributed"
-            print("| %s | %s | %d | %.0f | %.3f | %s | %s |" % (m, name, b, s["steps_per_second"], trips, world, total))
+            print("| %s | %s | %d | %.0f | %s | %s | %s |" % (m, name, b, s["steps_per_second"], trips, world, total))
 print()
 print("episodes.jsonl identical across runtime and max_batch for every method")
 PY
