@@ -25,6 +25,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED)
 
 # one interface target that every dcada target links: warnings, sanitizers, cpu flags
 add_library(dcada_options INTERFACE)

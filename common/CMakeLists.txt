@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(security)
 add_subdirectory(sim)
 add_subdirectory(nn)
 add_subdirectory(schema)

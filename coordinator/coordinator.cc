@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/protocol/decision_rule.h"
 
 namespace dcada::coord {
 
@@ -96,9 +97,13 @@ void Coordinator::Start(protocol::Outbox* out) {
 }
 
 void Coordinator::Handle(const protocol::RolloutReport& report, protocol::Outbox* out) {
+  if (finished_) {
+    ++stats_.dropped_unexpected;  // after the run nothing is used
+    return;
+  }
   // a report of a running rollout, once (started rollouts have consecutive ids)
   Pending* p = nullptr;
-  if (!finished_ && !started_rollouts_.empty()) {
+  if (!started_rollouts_.empty()) {
     const std::uint32_t first = started_rollouts_.front().rollout_id;
     const std::uint32_t index = report.rollout_id - first;
     if (report.rollout_id >= first && index < started_rollouts_.size()) {
@@ -106,14 +111,36 @@ void Coordinator::Handle(const protocol::RolloutReport& report, protocol::Outbox
     }
   }
   if (p == nullptr || p->reported) {
+    // the same report again is dropped; anything else about a rollout that is not running is a
+    // sender that is not the run's simulator (docs/SECURITY.md §Checked senders)
+    const protocol::RolloutReport* known = p != nullptr ? &p->report : nullptr;
+    if (known == nullptr && report.rollout_id < log_.rollouts.size() &&
+        log_.rollouts[report.rollout_id].rollout_id == report.rollout_id) {
+      known = &log_.rollouts[report.rollout_id].report;
+    }
+    if (known == nullptr) {
+      throw std::runtime_error("coordinator: a report for rollout " +
+                               std::to_string(report.rollout_id) +
+                               ", which was never started; stopping the run");
+    }
+    if (!(*known == report)) {
+      throw std::runtime_error("coordinator: a second, conflicting report for rollout " +
+                               std::to_string(report.rollout_id) + "; stopping the run");
+    }
     ++stats_.dropped_unexpected;
     return;
   }
-  // a rollout runs at least one step and stops early only when its episode ended
-  if (report.steps < 1 || report.steps > p->max_steps ||
-      (report.steps < p->max_steps && !report.done)) {
-    ++stats_.dropped_malformed;
-    return;
+  // it ran what was started: its seed and limit, at least one step, and it stopped early only
+  // when its episode ended
+  if (report.episode_seed != p->seed || report.max_steps != p->max_steps || report.steps < 1 ||
+      report.steps > p->max_steps || (report.steps < p->max_steps && !report.done)) {
+    throw std::runtime_error(
+        "coordinator: the report for rollout " + std::to_string(report.rollout_id) +
+        " does not match what was started (seed " + std::to_string(report.episode_seed) +
+        ", max_steps " + std::to_string(report.max_steps) + ", steps " +
+        std::to_string(report.steps) + (report.done ? ", done" : ", not done") +
+        "; started: seed " + std::to_string(p->seed) + ", max_steps " +
+        std::to_string(p->max_steps) + "); stopping the run");
   }
   p->reported = true;
   p->report = report;
@@ -195,7 +222,9 @@ void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
       return;
     case protocol::Purpose::kBaseline:
     case protocol::Purpose::kCandidate:
-      Broadcast(&logged, protocol::ReturnKind::kTotal, p.report.ret, out);
+      // sent already if its decision was made before it was logged (Decide)
+      if (!p.return_sent) Broadcast(&logged, protocol::ReturnKind::kTotal, p.report.ret, out);
+      logged.return_broadcast = true;
       return;
     case protocol::Purpose::kGradient:
       Broadcast(&logged, protocol::ReturnKind::kDiscounted, p.report.discounted_ret, out);
@@ -364,27 +393,29 @@ std::uint64_t Coordinator::EvaluationSeed(std::int32_t candidate, std::uint32_t 
 }
 
 void Coordinator::Decide(protocol::Outbox* out) {
-  // R_m: the returns summed in slot order (S baseline rollouts, then S per candidate)
-  std::vector<double> sums(static_cast<std::size_t>(candidates_ + 1), 0.0);
-  for (std::size_t slot = 0; slot < eval_returns_.size(); ++slot) {
-    sums[slot / static_cast<std::size_t>(eval_seeds_)] += eval_returns_[slot];
+  // every evaluation's return goes out before the decision, so that each robot can check the
+  // decision against them (an evaluation reported while an earlier rollout still runs is logged
+  // later; its record notes the return then)
+  const auto decision = static_cast<std::int64_t>(log_.decisions.size()) - 1;
+  for (Pending& p : started_rollouts_) {
+    if (p.decision != decision || p.return_sent) continue;
+    RolloutRecord unlogged;
+    unlogged.rollout_id = p.rollout_id;
+    unlogged.purpose = p.purpose;
+    Broadcast(&unlogged, protocol::ReturnKind::kTotal, p.report.ret, out);
+    p.return_sent = true;
   }
-  // m* = argmax_m R_m (ties: the lowest m); accept iff R_m* - R0 > tau (or always_best)
-  const auto s = static_cast<double>(eval_seeds_);
-  const double r0 = sums[0] / s;
-  std::int32_t best = 0;
-  for (std::int32_t m = 1; m < candidates_; ++m) {
-    if (sums[static_cast<std::size_t>(m + 1)] / s > sums[static_cast<std::size_t>(best + 1)] / s) {
-      best = m;
-    }
-  }
-  const double r_best = sums[static_cast<std::size_t>(best + 1)] / s;
-  const bool accept = config_.method.always_accept || r_best - r0 > config_.method.accept_margin;
+  // R_m from the returns in slot order (S baseline rollouts, then S per candidate); m* =
+  // argmax_m R_m (ties: the lowest m); accept iff R_m* - R0 > tau (or always_accept)
+  const protocol::DecisionOutcome o =
+      protocol::Decide(eval_returns_, candidates_, eval_seeds_, config_.method.accept_margin,
+                       config_.method.always_accept);
+  const bool accept = o.accepted != protocol::kNone;
   DecisionRecord& d = log_.decisions.back();
-  d.baseline_return = r0;
-  d.best_candidate = best;
-  d.best_return = r_best;
-  d.accepted = accept ? best : protocol::kNone;
+  d.baseline_return = o.baseline_return;
+  d.best_candidate = o.best;
+  d.best_return = o.best_return;
+  d.accepted = o.accepted;
   d.complete = true;
   if (accept) ++log_.accepted_updates[static_cast<std::size_t>(decision_robot_)];
   protocol::DecisionResult r;

@@ -24,11 +24,10 @@ struct CoordinatorConfig {
   static CoordinatorConfig From(const config::Experiment& experiment);
 };
 
-/// What the coordinator dropped.
+/// What the coordinator dropped (a report that contradicts what was started throws instead).
 struct CoordinatorStats {
-  std::uint64_t dropped_unexpected = 0;  ///< a report for no pending rollout, or after the run
-  std::uint64_t dropped_malformed = 0;   ///< steps outside [0, max_steps], or cut but not done
-  std::uint64_t dropped() const { return dropped_unexpected + dropped_malformed; }
+  std::uint64_t dropped_unexpected = 0;  ///< a repeated report, or any report after the run
+  std::uint64_t dropped() const { return dropped_unexpected; }
 };
 
 /// Tc = round(fraction * T), at least 1.
@@ -57,7 +56,11 @@ class Coordinator {
   /// Begins the run: RunStart on the team channel, then the first rollout (or RunEnd when the
   /// budget is 0).
   void Start(protocol::Outbox* out);
-  /// The simulator's report of the pending rollout; anything else is counted and dropped.
+  /// The simulator's report of a running rollout. A repeat of a report already received, or
+  /// any report after the run, is counted and dropped; a report that contradicts what was
+  /// started (another seed or step limit, steps out of range, cut but not done), a second
+  /// different report for one rollout, or a report for a rollout never started throws
+  /// std::runtime_error: it did not come from the run's simulator, and the run must fail.
   void Handle(const protocol::RolloutReport& report, protocol::Outbox* out);
   /// No other message type can be handed to the coordinator.
   template <class T>
@@ -90,6 +93,7 @@ class Coordinator {
     std::int32_t prefix_steps = 0;  ///< the report's discounted prefix (0: none)
     std::int64_t decision = -1;     ///< index into RunLog::decisions (evaluations)
     bool reported = false;
+    bool return_sent = false;  ///< an evaluation's return, sent before its decision
     protocol::RolloutReport report;
   };
 

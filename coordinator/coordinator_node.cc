@@ -37,30 +37,31 @@ class CoordinatorNode : internal::NodeBase {
     // stall the run (it is one sample per rollout; the team QoS is reliable by validation)
     start_writer_ =
         MakeWriter(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
-                   &dcada_dds_RolloutStart_desc, team_qos_.get());
+                   &dcada_dds_RolloutStart_desc, team_qos_.get(), 1);
     announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
     return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, protocol::kReturnTopic);
     decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, protocol::kDecisionTopic);
     event_writer_ = TeamWriter(&dcada_dds_TeamEvent_desc, protocol::kEventTopic);
-    control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get());
+    control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get(),
+                                 protocol::kNumRobots + 1);
     report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
-                                &dcada_dds_RolloutReport_desc, logger_qos_.get(),
+                                &dcada_dds_RolloutReport_desc, logger_qos_.get(), 1,
                                 [this](const void* s) { OnReport(s); });
-    status_reader_ = MakeReader(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get(),
-                                [this](const void* s) { OnStatus(s); });
+    // each process's status on its own topic, written by that process only
+    std::vector<PeerKey> peers{{0, -1}};
+    for (int r = 0; r < protocol::kNumRobots; ++r) peers.emplace_back(1, r);
+    for (const PeerKey& key : peers) {
+      const std::string topic =
+          protocol::StatusTopic(internal::ProcessName(static_cast<Role>(key.first), key.second));
+      status_readers_.push_back(MakeReader(MakeTopic(p, &dcada_dds_ProcessStatus_desc, topic),
+                                           &dcada_dds_ProcessStatus_desc, control_qos_.get(), 1,
+                                           [this, key](const void* s) { OnStatus(key, s); }));
+    }
   }
 
   NodeCounters Run() {
-    WaitForPeers(
-        [this] {
-          for (const Writer* w : TeamWriters()) {
-            if (w->matched() < protocol::kNumRobots) return false;
-          }
-          return start_writer_->matched() >= 1 && report_reader_->matched() >= 1 &&
-                 control_writer_->matched() >= protocol::kNumRobots + 1 &&
-                 Missing(internal::kStateReady).empty();
-        },
-        [this] { return "not ready: " + Missing(internal::kStateReady); });
+    WaitForPeers([this] { return Missing(internal::kStateReady).empty(); },
+                 [this] { return "not ready: " + Missing(internal::kStateReady); });
     const Clock::time_point start = Clock::now();
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
@@ -121,7 +122,7 @@ class CoordinatorNode : internal::NodeBase {
  private:
   std::unique_ptr<Writer> TeamWriter(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return MakeWriter(MakeTopic(p, desc, name), desc, team_qos_.get());
+    return MakeWriter(MakeTopic(p, desc, name), desc, team_qos_.get(), protocol::kNumRobots);
   }
   std::array<const Writer*, 4> TeamWriters() const {
     return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),
@@ -165,9 +166,10 @@ class CoordinatorNode : internal::NodeBase {
     Flush();
   }
 
-  void OnStatus(const void* sample) {
+  void OnStatus(const PeerKey& key, const void* sample) {
     const auto& s = *static_cast<const dcada_dds_ProcessStatus*>(sample);
-    if (s.role > 1 || s.robot < -1 || s.robot >= protocol::kNumRobots) {
+    // a process's topic carries that process's status only
+    if (s.role != key.first || s.robot != key.second) {
       ++counters_.malformed;
       return;
     }
@@ -231,7 +233,8 @@ class CoordinatorNode : internal::NodeBase {
   coord::Coordinator coordinator_;
   std::unique_ptr<Writer> start_writer_, announce_writer_, return_writer_, decision_writer_,
       event_writer_, control_writer_;
-  std::unique_ptr<SampleReader> report_reader_, status_reader_;
+  std::unique_ptr<SampleReader> report_reader_;
+  std::vector<std::unique_ptr<SampleReader>> status_readers_;
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
   protocol::Outbox out_;
   Clock::time_point last_report_ = Clock::now();

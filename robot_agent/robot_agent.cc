@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/nn/tanh_gaussian.h"
+#include "common/protocol/decision_rule.h"
 
 namespace dcada::robot {
 namespace {
@@ -257,6 +258,28 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
       ++stats_.dropped_malformed;
     }
   }
+  // an evaluation of a decision: its slot, for checking the decision
+  if ((msg.purpose == protocol::Purpose::kBaseline ||
+       msg.purpose == protocol::Purpose::kCandidate) &&
+      candidates_ > 0) {
+    const int seeds = config_.method.eval_seeds;
+    if (!check_.open || check_.round != msg.round || check_.robot != msg.robot) {
+      const auto slots = static_cast<std::size_t>((candidates_ + 1) * seeds);
+      check_.open = true;
+      check_.round = msg.round;
+      check_.robot = msg.robot;
+      check_.returns.assign(slots, 0.0);
+      check_.have.assign(slots, false);
+      check_.slot_of.clear();
+    }
+    if (msg.candidate >= protocol::kNone && msg.candidate < candidates_ &&
+        msg.repeat < static_cast<std::uint32_t>(seeds)) {
+      check_.slot_of.emplace_back(
+          msg.rollout_id, static_cast<std::size_t>((msg.candidate + 1) * seeds) + msg.repeat);
+    } else {
+      ++stats_.dropped_malformed;
+    }
+  }
   if (msg.purpose == protocol::Purpose::kGradient && tuner_ != nullptr) {
     tuner_->Clear();
     gradient_rollout_ = msg.rollout_id;
@@ -276,6 +299,14 @@ void RobotAgent::Apply(const protocol::RolloutAnnounce& msg, protocol::Outbox* o
 }
 
 void RobotAgent::Apply(const protocol::RolloutReturn& msg, protocol::Outbox* /*out*/) {
+  // an evaluation's return, for checking its decision
+  if (check_.open && msg.kind == protocol::ReturnKind::kTotal) {
+    for (const auto& [id, slot] : check_.slot_of) {
+      if (id != msg.rollout_id) continue;
+      check_.returns[slot] = msg.value;
+      check_.have[slot] = true;
+    }
+  }
   // local fine-tuning: the CRN baseline (the nominal episode's prefix) and the gradient return
   if (tuner_ == nullptr) return;
   if (msg.purpose == protocol::Purpose::kNominal &&
@@ -300,7 +331,35 @@ void RobotAgent::Apply(const protocol::RolloutReturn& msg, protocol::Outbox* /*o
   tuner_->Clear();
 }
 
+void RobotAgent::Verify(const protocol::DecisionResult& msg) const {
+  const std::string who = "robot " + std::to_string(config_.robot) + ": the decision of robot " +
+                          std::to_string(msg.robot) + " in round " + std::to_string(msg.round);
+  if (!check_.open || check_.round != msg.round || check_.robot != msg.robot ||
+      std::find(check_.have.begin(), check_.have.end(), false) != check_.have.end()) {
+    throw std::runtime_error(who +
+                             " came without the returns of all its evaluations; stopping the run");
+  }
+  const protocol::DecisionOutcome o =
+      protocol::Decide(check_.returns, candidates_, config_.method.eval_seeds,
+                       config_.method.accept_margin, config_.method.always_accept);
+  if (o.accepted != msg.accepted) {
+    throw std::runtime_error(
+        who + " says " +
+        (msg.accepted == protocol::kNone ? std::string("reject")
+                                         : "accept candidate " + std::to_string(msg.accepted)) +
+        ", but the returns broadcast for it say " +
+        (o.accepted == protocol::kNone ? std::string("reject")
+                                       : "accept candidate " + std::to_string(o.accepted)) +
+        " (R0 " + std::to_string(o.baseline_return) + ", best " + std::to_string(o.best_return) +
+        "); stopping the run");
+  }
+}
+
 void RobotAgent::Apply(const protocol::DecisionResult& msg, protocol::Outbox* /*out*/) {
+  if (candidates_ > 0) {
+    Verify(msg);
+    check_.open = false;
+  }
   if (msg.robot != config_.robot) return;
   if (!deciding_) {
     ++stats_.dropped_malformed;
@@ -372,6 +431,7 @@ void RobotAgent::ResetRun() {
   next_step_ = 0;
   deciding_ = false;
   gradient_rollout_.reset();
+  check_.open = false;
   crn_baseline_.reset();
   return_sum_ = 0.0;
   return_count_ = 0;

@@ -62,6 +62,10 @@ class RobotAgent {
   void Handle(const protocol::Observation& obs, protocol::Outbox* out);
   void Handle(const protocol::RolloutAnnounce& msg, protocol::Outbox* out);
   void Handle(const protocol::RolloutReturn& msg, protocol::Outbox* out);
+  /// Checks every decision (any robot's) against the returns broadcast for its evaluations
+  /// with the decision rule (protocol/decision_rule.h): one that contradicts them, or comes
+  /// without them, throws std::runtime_error (the run must fail). The deciding robot then
+  /// applies it.
   void Handle(const protocol::DecisionResult& msg, protocol::Outbox* out);
   void Handle(const protocol::TeamEvent& msg, protocol::Outbox* out);
 
@@ -135,6 +139,19 @@ class RobotAgent {
   Eigen::MatrixXf noise_;
   Eigen::VectorXf scratch_noise_;
   Eigen::VectorXf delta_;
+
+  // the decision being checked (any robot's): its evaluations' returns by slot
+  // (docs/METHODS.md §Verifiable decisions)
+  struct DecisionCheck {
+    bool open = false;
+    std::uint32_t round = 0;
+    std::int32_t robot = protocol::kNone;
+    std::vector<double> returns;  // slot (m + 1) * S + s
+    std::vector<bool> have;
+    std::vector<std::pair<std::uint32_t, std::size_t>> slot_of;  // rollout id -> slot
+  };
+  void Verify(const protocol::DecisionResult& msg) const;
+  DecisionCheck check_;
 
   // local fine-tuning: the gradient rollout and its baseline
   std::optional<std::uint32_t> gradient_rollout_;

@@ -35,12 +35,14 @@ class RobotNode : internal::NodeBase {
         policy_(LoadPolicy(options.experiment, options.robot)),
         agent_(RobotConfigOf(options), *policy_) {
     const dds_entity_t p = participant_.get();
-    action_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, protocol::kActionTopic),
-                                &dcada_dds_Action_desc, world_qos_.get());
+    action_writer_ =
+        MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, protocol::ActionTopic(options.robot)),
+                   &dcada_dds_Action_desc, world_qos_.get(), 1);
     ListenForControl();
     obs_reader_ = MakeReader(
         MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(options.robot)),
-        &dcada_dds_Observation_desc, world_qos_.get(), [this](const void* s) { OnObservation(s); });
+        &dcada_dds_Observation_desc, world_qos_.get(), 1,
+        [this](const void* s) { OnObservation(s); });
     team_readers_[0] = TeamReader<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>(
         &dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
     team_readers_[1] = TeamReader<dcada_dds_RolloutReturn, protocol::RolloutReturn>(
@@ -52,18 +54,7 @@ class RobotNode : internal::NodeBase {
   }
 
   NodeCounters Run() {
-    WaitForPeers(
-        [this] {
-          for (const auto& r : team_readers_) {
-            if (r->matched() < 1) return false;
-          }
-          return obs_reader_->matched() >= 1 && action_writer_->matched() >= 1 &&
-                 control_reader_->matched() >= 1 && status_writer_->matched() >= 1;
-        },
-        [this] {
-          return std::string("simulator: ") + (obs_reader_->matched() >= 1 ? "yes" : "no") +
-                 ", coordinator: " + (team_readers_[0]->matched() >= 1 ? "yes" : "no");
-        });
+    WaitForPeers();
     const auto idle = internal::Seconds(transport_.stall_timeout_s);
     while (error_.empty() && !ended_) {
       if (NodeRunner::Clock::now() - last_message_ > idle) {
@@ -89,16 +80,17 @@ class RobotNode : internal::NodeBase {
   template <class Wire, class Msg>
   std::unique_ptr<SampleReader> TeamReader(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return MakeReader(MakeTopic(p, desc, name), desc, team_qos_.get(), [this](const void* sample) {
-      ++counters_.received;
-      Msg m;
-      if (!FromWire(*static_cast<const Wire*>(sample), &m)) {
-        ++counters_.malformed;
-        return;
-      }
-      agent_.Handle(m, &out_);
-      Flush();
-    });
+    return MakeReader(MakeTopic(p, desc, name), desc, team_qos_.get(), 1,
+                      [this](const void* sample) {
+                        ++counters_.received;
+                        Msg m;
+                        if (!FromWire(*static_cast<const Wire*>(sample), &m)) {
+                          ++counters_.malformed;
+                          return;
+                        }
+                        agent_.Handle(m, &out_);
+                        Flush();
+                      });
   }
 
   void OnObservation(const void* sample) {

@@ -47,47 +47,36 @@ class SimNode : internal::NodeBase {
     for (int i = 0; i < protocol::kNumRobots; ++i) {
       const dds_entity_t topic =
           MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(i));
+      // robot i's observations: read by robot i only (an extra reader fails the run)
       obs_writers_[static_cast<std::size_t>(i)] =
-          MakeWriter(topic, &dcada_dds_Observation_desc, world_qos_.get());
+          MakeWriter(topic, &dcada_dds_Observation_desc, world_qos_.get(), 1, /*exact=*/true);
     }
     report_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
-                                &dcada_dds_RolloutReport_desc, logger_qos_.get());
+                                &dcada_dds_RolloutReport_desc, logger_qos_.get(), 1);
     ListenForControl();
     // reliable whatever the world channel's QoS (coordinator_node.cc)
     start_reader_ = MakeReader(
         MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
-        &dcada_dds_RolloutStart_desc, team_qos_.get(), [this](const void* s) { OnStart(s); });
-    action_reader_ = MakeReader(MakeTopic(p, &dcada_dds_Action_desc, protocol::kActionTopic),
-                                &dcada_dds_Action_desc, world_qos_.get(),
-                                [this](const void* s) { OnAction(s); });
+        &dcada_dds_RolloutStart_desc, team_qos_.get(), 1, [this](const void* s) { OnStart(s); });
+    // one action topic per robot, written by that robot only
+    for (int i = 0; i < protocol::kNumRobots; ++i) {
+      action_readers_[static_cast<std::size_t>(i)] = MakeReader(
+          MakeTopic(p, &dcada_dds_Action_desc, protocol::ActionTopic(i)), &dcada_dds_Action_desc,
+          world_qos_.get(), 1, [this, i](const void* s) { OnAction(i, s); });
+    }
     rtt_us_.reserve(1 << 16);
   }
 
   NodeCounters Run() {
-    WaitForPeers(
-        [this] {
-          for (const auto& w : obs_writers_) {
-            if (w->matched() < 1) return false;
-          }
-          return report_writer_->matched() >= 1 && status_writer_->matched() >= 1 &&
-                 start_reader_->matched() >= 1 &&
-                 action_reader_->matched() >= protocol::kNumRobots &&
-                 control_reader_->matched() >= 1;
-        },
-        [this] {
-          std::string d;
-          for (int r = 0; r < protocol::kNumRobots; ++r) {
-            if (obs_writers_[static_cast<std::size_t>(r)]->matched() >= 1) continue;
-            d.append(d.empty() ? "robot " : ", robot ").append(std::to_string(r));
-          }
-          d.append(d.empty() ? "every robot's observation reader matched"
-                             : " not seen (no observation reader matched)");
-          d.append("; action writers matched: ")
-              .append(std::to_string(action_reader_->matched()))
-              .append(" of 4; coordinator: ")
-              .append(start_reader_->matched() >= 1 ? "yes" : "no");
-          return d;
-        });
+    WaitForPeers({}, [this] {
+      std::string d;
+      for (int r = 0; r < protocol::kNumRobots; ++r) {
+        const auto i = static_cast<std::size_t>(r);
+        if (obs_writers_[i]->matched() >= 1 && action_readers_[i]->matched() >= 1) continue;
+        d.append(d.empty() ? "robot " : ", robot ").append(std::to_string(r));
+      }
+      return d.empty() ? std::string("every robot seen") : d + " not seen";
+    });
     deadline_.MessageReceived(last_message_);
     while (error_.empty() && !ended_) {
       switch (deadline_.Check(sim_.active(), Clock::now())) {
@@ -134,10 +123,11 @@ class SimNode : internal::NodeBase {
     Flush();
   }
 
-  void OnAction(const void* sample) {
+  void OnAction(int robot, const void* sample) {
     ++counters_.received;
     protocol::Action m;
-    if (!FromWire(*static_cast<const dcada_dds_Action*>(sample), &m)) {
+    // robot i's topic carries robot i's actions only
+    if (!FromWire(*static_cast<const dcada_dds_Action*>(sample), &m) || m.robot != robot) {
       ++counters_.malformed;
       return;
     }
@@ -204,7 +194,8 @@ class SimNode : internal::NodeBase {
   std::array<std::unique_ptr<Writer>, protocol::kNumRobots> obs_writers_;
   std::unique_ptr<Writer> report_writer_;
   simserver::StepDeadline deadline_;
-  std::unique_ptr<SampleReader> start_reader_, action_reader_;
+  std::unique_ptr<SampleReader> start_reader_;
+  std::array<std::unique_ptr<SampleReader>, protocol::kNumRobots> action_readers_;
   protocol::Outbox out_;
   std::uint32_t current_batch_ = 0;
   std::vector<float> rtt_us_;

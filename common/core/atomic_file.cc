@@ -20,7 +20,7 @@ std::string Errno() { return std::strerror(errno); }
 
 }  // namespace
 
-void WriteFileAtomic(const std::filesystem::path& path, std::string_view content) {
+void WriteFileAtomic(const std::filesystem::path& path, std::string_view content, unsigned mode) {
   namespace fs = std::filesystem;
   // a hidden temporary beside the target, unique per process and call
   static std::atomic<unsigned> counter{0};
@@ -34,7 +34,8 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
   name.append("-").append(std::to_string(counter++));
   const fs::path tmp = dir / name;
 
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd =
+      ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, static_cast<mode_t>(mode));
   if (fd < 0) Fail(path, "cannot write: " + Errno());
   std::size_t done = 0;
   while (done < content.size()) {

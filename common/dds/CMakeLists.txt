@@ -6,5 +6,5 @@ add_library(dcada_dds dds_support.cc wire.cc node_runner.cc sample_reader.cc sto
                       node_base.cc node_main.cc)
 add_library(dcada::dds ALIAS dcada_dds)
 target_link_libraries(dcada_dds
-  PUBLIC dcada::dds_types dcada::config dcada::protocol
+  PUBLIC dcada::dds_types dcada::config dcada::protocol dcada::security
   PRIVATE spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "common/security/pki.h"
+
 namespace dcada::dds {
 namespace {
 
@@ -68,11 +70,29 @@ QosPtr ControlQos() {
   return MakeQos(p);
 }
 
-Participant::Participant(std::uint32_t domain_id, std::string_view profile_xml) {
+QosPtr SecurityQos(const std::filesystem::path& dir, const std::string& identity) {
+  QosPtr q(nullptr, dds_delete_qos);
+  if (dir.empty()) return q;
+  security::CheckIdentity(dir, identity);
+  q.reset(dds_create_qos());
+  for (const auto& [name, value] : security::ParticipantProperties(dir, identity)) {
+    dds_qset_prop(q.get(), name.c_str(), value.c_str());
+  }
+  return q;
+}
+
+Participant::Participant(std::uint32_t domain_id, std::string_view profile_xml,
+                         const dds_qos_t* qos) {
   const std::string xml(profile_xml);
   domain_ = Entity(Check(dds_create_domain(domain_id, xml.c_str()), "creating the DDS domain"));
-  participant_ = Entity(
-      Check(dds_create_participant(domain_id, nullptr, nullptr), "creating the DDS participant"));
+  const dds_entity_t p = dds_create_participant(domain_id, qos, nullptr);
+  if (p < 0 && qos != nullptr) {
+    throw std::runtime_error(std::string("creating the DDS participant with DDS Security: ") +
+                             dds_strretcode(p) +
+                             " (the security files were checked; see the log above for what "
+                             "Cyclone's security plugins report)");
+  }
+  participant_ = Entity(Check(p, "creating the DDS participant"));
 }
 
 void Participant::Reset() {
@@ -141,6 +161,25 @@ std::uint32_t Writer::matched() const {
   dds_publication_matched_status_t st{};
   if (dds_get_publication_matched_status(writer_.get(), &st) < 0) return 0;
   return st.current_count;
+}
+
+std::vector<dds_instance_handle_t> MatchedHandles(dds_entity_t endpoint, bool writer) {
+  std::vector<dds_instance_handle_t> handles(16);
+  for (;;) {
+    const dds_return_t n =
+        writer ? dds_get_matched_subscriptions(endpoint, handles.data(), handles.size())
+               : dds_get_matched_publications(endpoint, handles.data(), handles.size());
+    if (n < 0) return {};
+    if (static_cast<std::size_t>(n) <= handles.size()) {
+      handles.resize(static_cast<std::size_t>(n));
+      return handles;
+    }
+    handles.resize(static_cast<std::size_t>(n));
+  }
+}
+
+std::vector<dds_instance_handle_t> Writer::MatchedReaders() const {
+  return MatchedHandles(writer_.get(), true);
 }
 
 bool Writer::WaitForAcks(std::chrono::milliseconds timeout) {

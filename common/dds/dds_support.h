@@ -8,9 +8,11 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/config/transport.h"
 
@@ -45,11 +47,18 @@ QosPtr MakeQos(const config::QosProfile& profile);
 /// keep-last 1 per instance, so a late joiner still sees the latest state of every process.
 QosPtr ControlQos();
 
+/// The participant QoS of DDS Security identity `identity` of the security directory `dir`
+/// (docs/SECURITY.md), after checking its files (a clear error naming the file); null (no
+/// security) when `dir` is empty.
+QosPtr SecurityQos(const std::filesystem::path& dir, const std::string& identity);
+
 /// A domain created from a transport profile's XML with the run's domain id, and one
-/// participant in it. Nothing else of the machine's DDS configuration is used.
+/// participant in it (with `qos`, e.g. SecurityQos, or none). Nothing else of the machine's DDS
+/// configuration is used.
 class Participant {
  public:
-  Participant(std::uint32_t domain_id, std::string_view profile_xml);
+  Participant(std::uint32_t domain_id, std::string_view profile_xml,
+              const dds_qos_t* qos = nullptr);
   dds_entity_t get() const { return participant_.get(); }
   /// Deletes the participant (and every reader, writer and topic of it), then the domain.
   void Reset();
@@ -76,6 +85,10 @@ struct WriterStats {
 /// and the XCDR body padded to a multiple of 4 (Cyclone's own serializer sizes the body).
 std::uint32_t SerializedPayloadSize(const dds_topic_descriptor_t* desc, const void* sample);
 
+/// The instance handles of what `endpoint` matches now: the subscriptions of a writer
+/// (`writer` true) or the publications of a reader.
+std::vector<dds_instance_handle_t> MatchedHandles(dds_entity_t endpoint, bool writer);
+
 class Writer {
  public:
   Writer(dds_entity_t participant, dds_entity_t topic, const dds_topic_descriptor_t* desc,
@@ -88,6 +101,8 @@ class Writer {
   void Write(const void* sample);
   /// Subscriptions matched now.
   std::uint32_t matched() const;
+  /// The instance handles of the subscriptions matched now.
+  std::vector<dds_instance_handle_t> MatchedReaders() const;
   /// Waits until every matched reader has acknowledged what was written.
   bool WaitForAcks(std::chrono::milliseconds timeout);
   std::uint64_t written() const { return written_; }

@@ -21,6 +21,8 @@ struct NodeOptions {
   std::uint32_t domain = 0;
   std::filesystem::path run_dir;
   int robot = -1;  ///< robot agents only
+  /// DDS Security: the run's security directory (docs/SECURITY.md); empty: no security
+  std::filesystem::path security_dir;
   std::string command_line;
 };
 

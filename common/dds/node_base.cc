@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "common/dds/stop_signal.h"
@@ -24,6 +25,28 @@ std::string NodeName(Role role, int robot) {
   return "coordinator";
 }
 
+std::string ProcessName(Role role, int robot) {
+  switch (role) {
+    case Role::kSimulator:
+      return protocol::kSimProcess;
+    case Role::kRobot:
+      return protocol::RobotProcess(robot);
+    case Role::kCoordinator:
+      break;
+  }
+  return protocol::kCoordinatorProcess;
+}
+
+namespace {
+
+std::string TopicName(dds_entity_t topic) {
+  char name[256] = {0};
+  if (dds_get_name(topic, name, sizeof name) < 0) return "?";
+  return name;
+}
+
+}  // namespace
+
 Clock::duration Seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
@@ -33,34 +56,72 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       transport_(options.experiment.transport),
       role_(role),
       name_(NodeName(role, options.robot)),
-      participant_(options.domain, config::TransportProfileXml(transport_.profile)),
+      participant_(options.domain, config::TransportProfileXml(transport_.profile),
+                   SecurityQos(options.security_dir, ProcessName(role, options.robot)).get()),
       runner_(participant_.get()),
       world_qos_(MakeQos(transport_.world)),
       team_qos_(MakeQos(transport_.team)),
       logger_qos_(MakeQos(transport_.logger)),
       control_qos_(ControlQos()) {
-  status_topic_ =
-      MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc, protocol::kStatusTopic);
+  // the process's own status topic: only the coordinator reads it (and tools that watch)
+  status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc,
+                            protocol::StatusTopic(ProcessName(role, options.robot)));
   control_topic_ =
       MakeTopic(participant_.get(), &dcada_dds_RunControl_desc, protocol::kControlTopic);
-  status_writer_ = MakeWriter(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get());
+  status_writer_ = MakeWriter(status_topic_, &dcada_dds_ProcessStatus_desc, control_qos_.get(),
+                              role == Role::kCoordinator ? 0 : 1);
 }
 
 std::unique_ptr<Writer> NodeBase::MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
-                                             const dds_qos_t* qos) {
+                                             const dds_qos_t* qos, int readers, bool exact) {
   auto w = std::make_unique<Writer>(participant_.get(), topic, desc, qos);
   writers_.push_back(w.get());
+  endpoints_.push_back({w->get(), true, TopicName(topic), readers, exact, {}});
   return w;
 }
 
 std::unique_ptr<SampleReader> NodeBase::MakeReader(dds_entity_t topic,
                                                    const dds_topic_descriptor_t* desc,
-                                                   const dds_qos_t* qos,
+                                                   const dds_qos_t* qos, int writers,
                                                    SampleReader::Callback cb) {
   auto r = std::make_unique<SampleReader>(participant_.get(), topic, desc, qos, std::move(cb));
   runner_.Add(r.get());
   readers_.push_back(r.get());
+  endpoints_.push_back({r->get(), false, TopicName(topic), writers, true, {}});
   return r;
+}
+
+void NodeBase::CheckMatches() {
+  for (const Endpoint& e : endpoints_) {
+    if (e.writer && !e.exact) continue;  // extra readers of a topic that is not private
+    const std::vector<dds_instance_handle_t> matched = MatchedHandles(e.entity, e.writer);
+    std::vector<dds_instance_handle_t> foreign;
+    if (locked_) {
+      for (const dds_instance_handle_t h : matched) {
+        if (!std::binary_search(e.allowed.begin(), e.allowed.end(), h)) foreign.push_back(h);
+      }
+    } else if (matched.size() > static_cast<std::size_t>(e.peers)) {
+      foreign = matched;  // which of them is not the run's cannot be told yet: name them all
+    }
+    if (foreign.empty()) continue;
+    Fail(ForeignEndpoint(e, matched.size(), foreign));
+    return;
+  }
+}
+
+std::string NodeBase::ForeignEndpoint(const Endpoint& e, std::size_t matched,
+                                      const std::vector<dds_instance_handle_t>& foreign) const {
+  const char* kind = e.writer ? "reader" : "writer";
+  std::string msg = name_ + ": a " + kind + " on topic " + e.topic +
+                    " that is not one of the run's (the run has " + std::to_string(e.peers) + ", " +
+                    std::to_string(matched) + " matched";
+  msg.append(locked_ ? "; the foreign one: " : "; one of these is foreign: ");
+  for (std::size_t i = 0; i < foreign.size(); ++i) {
+    if (i > 0) msg.append("; ");
+    msg.append(DescribeMatched(e.entity, foreign[i], !e.writer));
+  }
+  msg.append("): a foreign participant in the run's domain; stopping the run");
+  return msg;
 }
 
 void NodeBase::CollectWriterStats() {
@@ -82,6 +143,7 @@ NodeBase::~NodeBase() {
 
 void NodeBase::Woke(NodeRunner::Wake wake) {
   ++counters_.wakeups;
+  if (runner_.matches_changed()) CheckMatches();
   if (wake == NodeRunner::Wake::kStopped) {
     Fail(name_ + ": stopped by " + StopSignalName(StopSignal::Received()));
   } else if (wake == NodeRunner::Wake::kFailed) {
@@ -123,7 +185,7 @@ void NodeBase::PublishStatus(std::uint8_t state) {
 }
 
 void NodeBase::ListenForControl() {
-  control_reader_ = MakeReader(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get(),
+  control_reader_ = MakeReader(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get(), 1,
                                [this](const void* sample) {
                                  const auto& m = *static_cast<const dcada_dds_RunControl*>(sample);
                                  if (m.kind == kControlEnd) {
@@ -136,23 +198,59 @@ void NodeBase::ListenForControl() {
 
 void NodeBase::WaitForPeers(const std::function<bool()>& ready,
                             const std::function<std::string()>& describe) {
-  // every reader and writer wakes the thread when its matching changes
+  // every reader and writer wakes the thread when its matching changes, for the whole run
   for (const Writer* w : writers_) runner_.WatchPublicationMatched(w->get());
   for (const SampleReader* r : readers_) runner_.WatchSubscriptionMatched(r->get());
+  const auto matched = [](const Endpoint& e) { return MatchedHandles(e.entity, e.writer).size(); };
+  const auto all_ready = [&] {
+    for (const Endpoint& e : endpoints_) {
+      if (matched(e) < static_cast<std::size_t>(e.peers)) return false;
+    }
+    return !ready || ready();
+  };
   const Clock::time_point deadline = Clock::now() + Seconds(transport_.discovery_timeout_s);
-  bool ok = ready();
+  CheckMatches();
+  bool ok = error_.empty() && all_ready();
   while (error_.empty() && !ok && Clock::now() < deadline) {
     Woke(runner_.Wait(deadline));
-    ok = ready();
+    ok = all_ready();
   }
-  runner_.UnwatchMatches();
   if (!error_.empty()) Abort();
   if (!ok) {
+    std::string missing;
+    for (const Endpoint& e : endpoints_) {
+      const std::size_t m = matched(e);
+      if (m >= static_cast<std::size_t>(e.peers)) continue;
+      if (!missing.empty()) missing.append(", ");
+      missing.append(e.topic)
+          .append(": ")
+          .append(std::to_string(m))
+          .append(" of ")
+          .append(std::to_string(e.peers))
+          .append(e.writer ? " readers" : " writers");
+    }
+    if (describe) missing.append(missing.empty() ? "" : "; ").append(describe());
     Fail(name_ + ": not every peer appeared within " +
-         std::to_string(static_cast<int>(transport_.discovery_timeout_s)) + " s (" + describe() +
-         ")");
+         std::to_string(static_cast<int>(transport_.discovery_timeout_s)) + " s (" + missing + ")");
     Abort();
   }
+  // the senders (and the readers of observations) of the run are these, no more than it has
+  for (Endpoint& e : endpoints_) {
+    e.allowed = MatchedHandles(e.entity, e.writer);
+    std::sort(e.allowed.begin(), e.allowed.end());
+    if ((!e.writer || e.exact) && e.allowed.size() > static_cast<std::size_t>(e.peers)) {
+      Fail(ForeignEndpoint(e, e.allowed.size(), e.allowed));
+    }
+  }
+  if (!error_.empty()) Abort();
+  for (SampleReader* r : readers_) {
+    const auto it = std::find_if(endpoints_.begin(), endpoints_.end(),
+                                 [&](const Endpoint& e) { return e.entity == r->get(); });
+    r->LockWriters(it->allowed);
+  }
+  locked_ = true;
+  CheckMatches();  // anything that matched since the snapshot
+  if (!error_.empty()) Abort();
   PublishStatus(kStateReady);
   last_message_ = Clock::now();
   spdlog::info("{}: every peer matched; ready", name_);

@@ -28,6 +28,8 @@ inline constexpr std::uint8_t kControlAbort = 2;
 
 /// "simulator", "robot 2", "coordinator"
 std::string NodeName(Role role, int robot);
+/// The process's file name: "sim_server", "robot2", "coordinator" (protocol/topics.h).
+std::string ProcessName(Role role, int robot);
 
 /// A duration in seconds as the clock's duration.
 Clock::duration Seconds(double s);
@@ -50,22 +52,31 @@ class NodeBase {
   void PublishStatus(std::uint8_t state);
   /// Subscribes to RunControl: kControlEnd sets ended_, kControlAbort fails the node.
   void ListenForControl();
-  /// Waits for the peers of this node (ready() checked at each matched-status change and
-  /// sample) within the discovery timeout; throws with describe() appended when they do not
-  /// appear.
-  void WaitForPeers(const std::function<bool()>& ready,
-                    const std::function<std::string()>& describe);
+  /// Waits within the discovery timeout until every reader and writer of this node matches
+  /// its peers (and ready(), if given, holds; checked at each matched-status change and
+  /// sample); throws naming what is missing (and describe(), if given) when they do not appear.
+  /// Then the senders are locked: from here on a writer of the run's topics that was not
+  /// matched now, or a reader of an observation topic, fails the run (CheckMatches).
+  void WaitForPeers(const std::function<bool()>& ready = {},
+                    const std::function<std::string()>& describe = {});
+  /// Fails the node when a reader matches a writer that is not the run's, or an exact writer
+  /// (observations) a reader that is not the run's: before the lock, more than the run has;
+  /// after it, any that was not there at the lock. Called at each matched-status change.
+  void CheckMatches();
   /// After the run: final status, acknowledged before the participant goes.
   void Finish();
   /// On a failure: tells the others (status "failed"), then throws the error.
   [[noreturn]] void Abort();
 
-  /// A writer whose samples, bytes and retransmits end up in counters_.topics.
+  /// A writer whose samples, bytes and retransmits end up in counters_.topics; the run has
+  /// `readers` readers of it (at least; exactly if `exact`: a topic only they may read).
   std::unique_ptr<Writer> MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
-                                     const dds_qos_t* qos);
-  /// A reader whose callback runs in Wait, on the node's thread.
+                                     const dds_qos_t* qos, int readers, bool exact = false);
+  /// A reader whose callback runs in Wait, on the node's thread; the run has exactly `writers`
+  /// writers of its topic.
   std::unique_ptr<SampleReader> MakeReader(dds_entity_t topic, const dds_topic_descriptor_t* desc,
-                                           const dds_qos_t* qos, SampleReader::Callback cb);
+                                           const dds_qos_t* qos, int writers,
+                                           SampleReader::Callback cb);
 
   const NodeOptions& options_;
   const config::TransportParams& transport_;
@@ -87,8 +98,22 @@ class NodeBase {
  private:
   /// Fills counters_.topics from every writer made by MakeWriter.
   void CollectWriterStats();
+  /// One reader or writer and the peers the run gives it.
+  struct Endpoint {
+    dds_entity_t entity = 0;
+    bool writer = false;
+    std::string topic;
+    int peers = 0;
+    bool exact = true;
+    std::vector<dds_instance_handle_t> allowed;  ///< matched at the lock, sorted
+  };
+  /// The failure message for foreign peers of `e` (`matched` in all).
+  std::string ForeignEndpoint(const Endpoint& e, std::size_t matched,
+                              const std::vector<dds_instance_handle_t>& foreign) const;
   std::vector<const Writer*> writers_;
-  std::vector<const SampleReader*> readers_;
+  std::vector<SampleReader*> readers_;
+  std::vector<Endpoint> endpoints_;
+  bool locked_ = false;
 };
 
 }  // namespace dcada::dds::internal

@@ -16,18 +16,6 @@
 namespace dcada::dds {
 namespace {
 
-std::string FileName(Role role, int robot) {
-  switch (role) {
-    case Role::kSimulator:
-      return "sim_server";
-    case Role::kRobot:
-      return "robot" + std::to_string(robot);
-    case Role::kCoordinator:
-      break;
-  }
-  return "coordinator";
-}
-
 // per topic this process wrote: samples, serialized bytes, Cyclone's retransmit statistics
 nlohmann::ordered_json TopicsJson(const NodeCounters& c) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
@@ -86,6 +74,10 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   if (role == Role::kRobot) {
     app.add_option("--robot", options.robot, "robot index")->required()->check(CLI::Range(0, 3));
   }
+  app.add_option("--security-dir", options.security_dir,
+                 "DDS Security: the directory of the run's identities, governance and "
+                 "permissions (dcada security init; docs/SECURITY.md); none: no security")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--log-level", log_level, "stderr log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   // --help exits 0; a usage error exits 2 (the documented status)
@@ -106,7 +98,7 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
 
   options.run_dir = run_dir;
   options.command_line = core::JoinCommandLine(argc, argv);
-  const std::string name = FileName(role, options.robot);
+  const std::string name = internal::ProcessName(role, options.robot);
   nlohmann::ordered_json proc = {{"name", name},
                                  {"role", internal::NodeName(role, options.robot)},
                                  {"pid", getpid()},

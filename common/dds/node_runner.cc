@@ -69,6 +69,7 @@ void NodeRunner::UnwatchMatches() {
 
 NodeRunner::Wake NodeRunner::Wait(Clock::time_point deadline) {
   taken_ = 0;
+  matches_changed_ = false;
   const dds_return_t n = Check(dds_waitset_wait_until(waitset_.get(), triggered_.data(),
                                                       triggered_.size(), DdsDeadline(deadline)),
                                "waiting on the node's waitset");
@@ -93,6 +94,7 @@ NodeRunner::Wake NodeRunner::Wait(Clock::time_point deadline) {
     } else {
       std::uint32_t status = 0;
       dds_take_status(e.entity, &status, e.mask);  // resets the trigger
+      matches_changed_ = true;
     }
   }
   return Wake::kEvent;

@@ -50,6 +50,8 @@ class NodeRunner {
   const std::string& failure() const { return failure_; }
   /// Samples handed over by the last Wait.
   std::size_t taken() const { return taken_; }
+  /// Whether a watched matched status triggered in the last Wait.
+  bool matches_changed() const { return matches_changed_; }
 
   /// Makes every Wait from now on return kStopped (any thread).
   void Stop();
@@ -71,6 +73,7 @@ class NodeRunner {
   std::vector<dds_attach_t> triggered_;
   std::vector<std::size_t> ready_;
   std::size_t taken_ = 0;
+  bool matches_changed_ = false;
   std::string failure_;
 };
 

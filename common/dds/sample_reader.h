@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "common/dds/dds_support.h"
 
@@ -28,9 +30,20 @@ class SampleReader {
   dds_entity_t condition() const { return condition_.get(); }
   /// Publications matched now.
   std::uint32_t matched() const;
+  /// The instance handles of the publications matched now.
+  std::vector<dds_instance_handle_t> MatchedWriters() const;
+  /// From now on only `writers` (publication handles) may deliver: a sample of any other writer
+  /// (a participant that joined later) is not handed over, and TakeAll throws naming the topic
+  /// and the writer (docs/SECURITY.md §Checked senders).
+  void LockWriters(std::vector<dds_instance_handle_t> writers);
+  bool locked() const { return locked_; }
+  /// Whether `writer` may deliver (always, before LockWriters).
+  bool Allowed(dds_instance_handle_t writer) const;
+  const std::string& topic() const { return topic_; }
   /// Takes every sample the reader holds, kBatch per dds_take, into the reader's own samples,
   /// which are reused (a sequence's buffer grows once, then no sample allocates), and calls
-  /// on_sample for each valid one. Returns how many it handed over.
+  /// on_sample for each valid one of an allowed writer. Returns how many it handed over; throws
+  /// std::runtime_error on a sample of a writer that is not allowed.
   std::size_t TakeAll();
   std::uint64_t taken() const { return taken_; }
 
@@ -44,6 +57,14 @@ class SampleReader {
   std::array<void*, kBatch> samples_{};
   std::array<dds_sample_info_t, kBatch> infos_{};
   std::uint64_t taken_ = 0;
+  std::string topic_;
+  bool locked_ = false;
+  std::vector<dds_instance_handle_t> allowed_;
 };
+
+/// "writer <GUID> of participant <GUID> (process <name>, pid <pid>, host <host>)" for a matched
+/// publication (`publication` true) or subscription of `endpoint`, from the discovery data of
+/// Cyclone (its participant properties __ProcessName, __Pid, __Hostname, where present).
+std::string DescribeMatched(dds_entity_t endpoint, dds_instance_handle_t handle, bool publication);
 
 }  // namespace dcada::dds

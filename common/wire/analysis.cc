@@ -225,7 +225,9 @@ std::string_view KindName(Kind k) { return kKindNames[static_cast<std::size_t>(k
 
 Channel ChannelOfTopic(std::string_view topic) {
   if (StartsWith(topic, protocol::kObservationTopicPrefix)) return Channel::kObservation;
-  if (topic == protocol::kActionTopic) return Channel::kAction;
+  if (StartsWith(topic, protocol::kActionTopicPrefix) || topic == protocol::kLegacyActionTopic) {
+    return Channel::kAction;
+  }
   if (topic == protocol::kRolloutStartTopic) return Channel::kRolloutStart;
   if (StartsWith(topic, protocol::kWorldTopicPrefix)) return Channel::kWorldOther;
   if (StartsWith(topic, protocol::kTeamTopicPrefix)) return Channel::kTeam;

@@ -18,7 +18,7 @@ namespace dcada::wire {
 
 enum class Channel : std::uint8_t {
   kObservation,   ///< dcada_world_observation_r*
-  kAction,        ///< dcada_world_action
+  kAction,        ///< dcada_world_action_r<i> (dcada_world_action in older captures)
   kRolloutStart,  ///< dcada_world_rollout_start
   kWorldOther,    ///< any other dcada_world_ topic
   kTeam,          ///< dcada_team_*

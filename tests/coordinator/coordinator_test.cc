@@ -312,34 +312,54 @@ TEST(CoordinatorTest, EvaluationSeedsAverageSRollouts) {
   EXPECT_EQ(rs[4].seed, rs[6].seed);
 }
 
-TEST(CoordinatorTest, UnexpectedAndMalformedReportsAreDropped) {
+TEST(CoordinatorTest, AReportThatWasNotTheSimulatorsFailsTheRun) {
+  {
+    Coordinator c(Config("shared", 1000));
+    protocol::Outbox out;
+    EXPECT_THROW(c.Handle(protocol::RolloutReport{}, &out), std::runtime_error);  // before
+  }
+  const auto started = [](Coordinator* c, protocol::Outbox* out) {
+    c->Start(out);
+    const auto start = std::get<protocol::RolloutStart>((*out)[2]);
+    out->clear();
+    protocol::RolloutReport r;
+    r.rollout_id = start.rollout_id;
+    r.episode_seed = start.episode_seed;
+    r.max_steps = start.max_steps;
+    r.steps = 10;
+    r.done = true;
+    return r;
+  };
+  // each way a report can contradict what was started
+  const std::vector<std::function<void(protocol::RolloutReport*)>> forgeries = {
+      [](protocol::RolloutReport* r) { r->rollout_id += 1; },  // never started
+      [](protocol::RolloutReport* r) { r->steps = r->max_steps + 1; },
+      [](protocol::RolloutReport* r) { r->steps = 0; },
+      [](protocol::RolloutReport* r) { r->done = false; },  // cut short without ending
+      [](protocol::RolloutReport* r) { r->episode_seed += 1; },
+      [](protocol::RolloutReport* r) { r->max_steps -= 1; },
+  };
+  for (std::size_t i = 0; i < forgeries.size(); ++i) {
+    SCOPED_TRACE(i);
+    Coordinator c(Config("shared", 1000));
+    protocol::Outbox out;
+    protocol::RolloutReport r = started(&c, &out);
+    forgeries[i](&r);
+    EXPECT_THROW(c.Handle(r, &out), std::runtime_error);
+    EXPECT_TRUE(out.empty());
+    EXPECT_EQ(c.log().steps_used, 0U);
+  }
+  // the genuine report is accepted; the same again is dropped, a different one fails the run
   Coordinator c(Config("shared", 1000));
   protocol::Outbox out;
-  c.Handle(protocol::RolloutReport{}, &out);  // before the run
+  protocol::RolloutReport r = started(&c, &out);
+  c.Handle(r, &out);
+  EXPECT_EQ(c.log().steps_used, 10U);
+  c.Handle(r, &out);
   EXPECT_EQ(c.stats().dropped_unexpected, 1U);
-  c.Start(&out);
-  const auto start = std::get<protocol::RolloutStart>(out[2]);
-  out.clear();
-  protocol::RolloutReport r;
-  r.rollout_id = start.rollout_id + 1;  // no such rollout
-  r.steps = 10;
-  c.Handle(r, &out);
-  r.rollout_id = start.rollout_id;
-  r.steps = start.max_steps + 1;  // more than allowed
-  c.Handle(r, &out);
-  r.steps = 10;  // cut short without ending
-  r.done = false;
-  c.Handle(r, &out);
-  EXPECT_TRUE(out.empty());
-  EXPECT_EQ(c.stats().dropped_unexpected, 2U);
-  EXPECT_EQ(c.stats().dropped_malformed, 2U);
-  // the genuine report is accepted, a repeat of it is not
-  r.done = true;
-  c.Handle(r, &out);
   EXPECT_EQ(c.log().steps_used, 10U);
-  c.Handle(r, &out);
-  EXPECT_EQ(c.stats().dropped_unexpected, 3U);
-  EXPECT_EQ(c.log().steps_used, 10U);
+  r.ret += 1.0;
+  EXPECT_THROW(c.Handle(r, &out), std::runtime_error);
 }
 
 TEST(CoordinatorTest, ZeroBudgetEndsAtOnce) {

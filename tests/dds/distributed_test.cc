@@ -81,12 +81,13 @@ std::map<std::string, std::set<std::string>> ReaderTopicsByParticipant(std::uint
   std::map<std::string, std::set<std::string>> topics;
   const auto deadline = std::chrono::steady_clock::now() + 30s;
   std::size_t dcada_readers = 0;
-  // 6 processes: simulator 3, each robot 6, coordinator 2 readers
-  while (dcada_readers < 3 + 4 * 6 + 2 && std::chrono::steady_clock::now() < deadline &&
+  // 6 processes: simulator 6 (rollout start, control, an action topic per robot), each robot 6,
+  // coordinator 6 (reports, a status topic per other process) readers
+  while (dcada_readers < 6 + 4 * 6 + 6 && std::chrono::steady_clock::now() < deadline &&
          launcher->running()) {
-    void* samples[32] = {};
-    dds_sample_info_t infos[32];
-    const dds_return_t n = dds_read(reader, samples, infos, 32, 32);
+    void* samples[64] = {};
+    dds_sample_info_t infos[64];
+    const dds_return_t n = dds_read(reader, samples, infos, 64, 64);
     dcada_readers = 0;
     topics.clear();
     for (int i = 0; i < n; ++i) {
@@ -134,14 +135,21 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
       // not even a reader on another robot's topic: those samples are never sent to it
       EXPECT_EQ(readers.count(protocol::ObservationTopic(other)), other == r ? 1U : 0U);
     }
-    EXPECT_EQ(readers.count(protocol::kActionTopic), 0U);
+    for (int other = 0; other < 4; ++other) {
+      EXPECT_EQ(readers.count(protocol::ActionTopic(other)), 0U);
+    }
     const std::set<std::string> expected{protocol::ObservationTopic(r), protocol::kAnnounceTopic,
                                          protocol::kReturnTopic,        protocol::kDecisionTopic,
                                          protocol::kEventTopic,         protocol::kControlTopic};
     EXPECT_EQ(readers, expected);
   }
   // the coordinator reads reports and process statuses: no world-channel topic at all
-  EXPECT_EQ(coordinator, (std::set<std::string>{protocol::kReportTopic, protocol::kStatusTopic}));
+  std::set<std::string> expected_coordinator{protocol::kReportTopic,
+                                             protocol::StatusTopic(protocol::kSimProcess)};
+  for (int r = 0; r < 4; ++r) {
+    expected_coordinator.insert(protocol::StatusTopic(protocol::RobotProcess(r)));
+  }
+  EXPECT_EQ(coordinator, expected_coordinator);
 
   ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
   // and what each process counted: one observation message per batch step (carrying every

@@ -53,7 +53,7 @@ TEST_P(StopTest, ASigtermedProcessReportsItsFailureAndTheLauncherNamesIt) {
   std::vector<dcada_dds_ProcessStatus> statuses;
   SampleReader reader(
       observer.get(),
-      MakeTopic(observer.get(), &dcada_dds_ProcessStatus_desc, protocol::kStatusTopic),
+      MakeTopic(observer.get(), &dcada_dds_ProcessStatus_desc, protocol::StatusTopic(victim.name)),
       &dcada_dds_ProcessStatus_desc, qos.get(),
       [&](const void* s) { statuses.push_back(*static_cast<const dcada_dds_ProcessStatus*>(s)); });
   NodeRunner runner(observer.get());

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
+#include <random>
+#include <stdexcept>
 #include <variant>
 #include <vector>
 
@@ -94,6 +97,39 @@ struct Team {
     return r;
   }
 };
+
+using AnyTeam = std::variant<protocol::RolloutAnnounce, protocol::RolloutReturn,
+                             protocol::DecisionResult, protocol::TeamEvent>;
+
+// a DC-Ada decision of `robot` as the coordinator sends it (S = 1): the baseline's and each
+// candidate's announcement (rollout ids from *id on; the baseline's only if `baseline`), their
+// returns, chosen so that the decision rule gives `accepted` (tau = 0), then the DecisionResult
+std::vector<AnyTeam> DecisionWithReturns(Team& team, int robot, int accepted, std::uint32_t* id,
+                                         int candidates, bool baseline = true) {
+  std::vector<AnyTeam> msgs;
+  std::vector<std::pair<std::uint32_t, Purpose>> ids;
+  if (baseline) {
+    msgs.emplace_back(team.Announce(*id, Purpose::kBaseline, robot));
+    ids.emplace_back((*id)++, Purpose::kBaseline);
+  } else {
+    ids.emplace_back(*id - 1, Purpose::kBaseline);  // announced already, as the latest
+  }
+  for (int m = 0; m < candidates; ++m) {
+    msgs.emplace_back(team.Announce(*id, Purpose::kCandidate, robot, m));
+    ids.emplace_back((*id)++, Purpose::kCandidate);
+  }
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const bool best = static_cast<int>(k) - 1 == accepted;
+    msgs.emplace_back(
+        team.Return(ids[k].first, ids[k].second, protocol::ReturnKind::kTotal, best ? 2.0 : 0.0));
+  }
+  msgs.emplace_back(team.Decision(robot, accepted));
+  return msgs;
+}
+
+void Deliver(RobotAgent& agent, const std::vector<AnyTeam>& msgs, Outbox* out) {
+  for (const AnyTeam& m : msgs) std::visit([&](const auto& x) { agent.Handle(x, out); }, m);
+}
 
 // row 0's action of an action message
 std::array<float, 2> Row0(const protocol::Message& m) {
@@ -195,12 +231,13 @@ TEST(RobotAgentTest, AcceptedCandidateAddsExactlyAlphaSigmaEps) {
   Team team;
   Outbox out;
   agent.Handle(team.Event(EventKind::kRunStart), &out);
+  std::uint32_t id = 0;
   for (int round = 0; round < 3; ++round) {
     agent.Handle(team.Event(EventKind::kDecisionStart, 0, m.candidates), &out);
     const int chosen = (3 * round + 2) % m.candidates;
     const Eigen::VectorXf eps = agent.candidate_noise(chosen);
     const Eigen::VectorXf before = agent.phi();
-    agent.Handle(team.Decision(0, chosen), &out);
+    Deliver(agent, DecisionWithReturns(team, 0, chosen, &id, m.candidates), &out);
     // expected: phi + round(step * eps) element by element
     ASSERT_EQ(agent.phi().size(), before.size());
     for (Eigen::Index k = 0; k < before.size(); ++k) {
@@ -218,14 +255,57 @@ TEST(RobotAgentTest, RejectedOrOtherRobotsDecisionsKeepPhi) {
   Team team;
   Outbox out;
   agent.Handle(team.Event(EventKind::kRunStart), &out);
+  std::uint32_t id = 0;
   agent.Handle(team.Event(EventKind::kDecisionStart, 1, 8), &out);
-  agent.Handle(team.Decision(1, protocol::kNone), &out);
+  Deliver(agent, DecisionWithReturns(team, 1, protocol::kNone, &id, 8), &out);
   EXPECT_EQ(agent.phi().norm(), 0.0F);
   agent.Handle(team.Event(EventKind::kDecisionStart, 0, 8), &out);
-  agent.Handle(team.Decision(0, 3), &out);
+  Deliver(agent, DecisionWithReturns(team, 0, 3, &id, 8), &out);
   EXPECT_EQ(agent.phi().norm(), 0.0F);
   EXPECT_EQ(agent.stats().accepted_updates, 0U);
   EXPECT_EQ(agent.stats().dropped(), 0U);
+}
+
+TEST(RobotAgentTest, EveryRobotChecksEveryDecisionAgainstTheReturns) {
+  // robot `robot` given robot 0's decision saying `said`, where the returns make candidate 3
+  // the best: whether it threw, and its phi after
+  const auto decide = [](int robot, int said, bool with_returns) {
+    RobotAgent agent = MakeAgent("dcada", robot);
+    Team team;
+    Outbox out;
+    std::uint32_t id = 0;
+    agent.Handle(team.Event(EventKind::kRunStart), &out);
+    agent.Handle(team.Event(EventKind::kDecisionStart, 0, 8), &out);
+    std::vector<AnyTeam> msgs = DecisionWithReturns(team, 0, 3, &id, 8);
+    std::get<protocol::DecisionResult>(msgs.back()).accepted = said;
+    if (!with_returns) {
+      msgs.erase(msgs.begin(), msgs.end() - 1);
+      std::get<protocol::DecisionResult>(msgs.back()).seq = 2;  // next after DecisionStart
+    }
+    bool threw = false;
+    try {
+      Deliver(agent, msgs, &out);
+    } catch (const std::runtime_error&) {
+      threw = true;
+    }
+    return std::make_pair(threw, agent.phi());
+  };
+  for (const int robot : {0, 2}) {
+    SCOPED_TRACE(robot);
+    const auto [agreed, phi] = decide(robot, 3, true);
+    EXPECT_FALSE(agreed);
+    EXPECT_EQ(phi.norm() > 0.0F, robot == 0);  // the deciding robot moved
+    for (const int forged : {5, 0, protocol::kNone}) {
+      SCOPED_TRACE(forged);
+      const auto [threw, unmoved] = decide(robot, forged, true);
+      EXPECT_TRUE(threw);
+      EXPECT_EQ(unmoved.norm(), 0.0F);
+    }
+    // a decision with no evaluations before it
+    const auto [threw, unmoved] = decide(robot, 3, false);
+    EXPECT_TRUE(threw);
+    EXPECT_EQ(unmoved.norm(), 0.0F);
+  }
 }
 
 TEST(RobotAgentTest, PerturbEventAddsSigmaNoiseFromItsOwnStream) {
@@ -247,31 +327,42 @@ TEST(RobotAgentTest, PerturbEventAddsSigmaNoiseFromItsOwnStream) {
 
 TEST(RobotAgentTest, TeamMessagesApplyInSequenceOrder) {
   Team team;
-  using TeamMessage =
-      std::variant<protocol::RolloutAnnounce, protocol::DecisionResult, protocol::TeamEvent>;
-  std::vector<TeamMessage> msgs;
+  std::vector<AnyTeam> msgs;
+  std::uint32_t id = 0;
+  const auto add = [&](const std::vector<AnyTeam>& more) {
+    msgs.insert(msgs.end(), more.begin(), more.end());
+  };
   msgs.emplace_back(team.Event(EventKind::kRunStart));
   msgs.emplace_back(team.Event(EventKind::kDecisionStart, 0, 8));
-  msgs.emplace_back(team.Decision(0, 4));
+  add(DecisionWithReturns(team, 0, 4, &id, 8));
   msgs.emplace_back(team.Event(EventKind::kDecisionStart, 0, 8));
-  msgs.emplace_back(team.Decision(0, 1));
-  msgs.emplace_back(team.Announce(7, Purpose::kNominal));
+  add(DecisionWithReturns(team, 0, 1, &id, 8));
+  msgs.emplace_back(team.Announce(id, Purpose::kNominal));
+  const std::uint32_t nominal = id;
+  const std::size_t accept_first = 2 + 2 * 9;  // the first decision's DecisionResult
 
   RobotAgent ordered = MakeAgent("dcada");
   RobotAgent shuffled = MakeAgent("dcada");
   Outbox out;
-  const auto deliver = [&](RobotAgent& agent, const TeamMessage& m) {
+  const auto deliver = [&](RobotAgent& agent, const AnyTeam& m) {
     std::visit([&](const auto& x) { agent.Handle(x, &out); }, m);
   };
   for (const auto& m : msgs) deliver(ordered, m);
-  for (const int k : {5, 2, 4, 0, 3, 1}) deliver(shuffled, msgs[static_cast<std::size_t>(k)]);
+  // the same messages in a fixed shuffled order
+  std::vector<std::size_t> order(msgs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 gen(7);
+  std::shuffle(order.begin(), order.end(), gen);
+  ASSERT_NE(order[0], 0U);
+  for (const std::size_t k : order) deliver(shuffled, msgs[k]);
   EXPECT_EQ(shuffled.phi(), ordered.phi());
   EXPECT_GT(ordered.phi().norm(), 0.0F);
   EXPECT_GT(shuffled.stats().team_reordered, 0U);
-  EXPECT_EQ(ActOn(shuffled, Obs(7, 0, 0)).a, ActOn(ordered, Obs(7, 0, 0)).a);
+  EXPECT_EQ(ActOn(shuffled, Obs(nominal, 0, 0)).a, ActOn(ordered, Obs(nominal, 0, 0)).a);
 
   // a repeated message is dropped, not applied twice
-  deliver(shuffled, msgs[2]);
+  ASSERT_TRUE(std::holds_alternative<protocol::DecisionResult>(msgs[accept_first]));
+  deliver(shuffled, msgs[accept_first]);
   EXPECT_EQ(shuffled.stats().dropped_duplicate_team, 1U);
   EXPECT_EQ(shuffled.phi(), ordered.phi());
 }
@@ -492,11 +583,15 @@ TEST(RobotAgentTest, ARunningRolloutKeepsTheTransformItWasAnnouncedWith) {
   agent.Handle(team.Announce(1, Purpose::kBaseline, 0), &out);
   agent.Handle(Batch(0, 0, 2, 0), &out);
   const Eigen::VectorXf eps = agent.candidate_noise(2);
-  agent.Handle(team.Decision(0, 2), &out);  // phi_0 moves to alpha * sigma * eps_2
+  std::uint32_t id = 2;  // the candidates' rollouts: 2 .. M + 1
+  // phi_0 moves to alpha * sigma * eps_2
+  Deliver(agent, DecisionWithReturns(team, 0, 2, &id, m.candidates, /*baseline=*/false), &out);
   ASSERT_GT(agent.phi().norm(), 0.0F);
-  agent.Handle(team.Announce(2, Purpose::kNominal), &out);  // a new episode, with the new phi
+  const std::uint32_t next = id;
+  agent.Handle(team.Announce(next, Purpose::kNominal), &out);  // a new episode, with the new phi
   out.clear();
-  const protocol::Observation obs = Batch(1, 0, 3, 1);  // rows 0, 1, 2
+  protocol::Observation obs = Batch(1, 0, 3, 1);  // rows 0, 1 and the new episode
+  obs.rollout_id[2] = next;
   agent.Handle(obs, &out);
   ASSERT_EQ(out.size(), 1U);
   const auto& a = std::get<protocol::Action>(out[0]);
@@ -512,7 +607,7 @@ TEST(RobotAgentTest, ARunningRolloutKeepsTheTransformItWasAnnouncedWith) {
   EXPECT_NE(expected[2], Expected(nullptr, RowOf(obs, 2)));  // the update makes a difference
   // once rollouts 0 and 1 have left, the kept copy is free for the next update
   out.clear();
-  agent.Handle(Batch(1, 2, 1, 2), &out);
+  agent.Handle(Batch(1, next, 1, 2), &out);
   EXPECT_EQ(out.size(), 1U);
   EXPECT_EQ(agent.stats().dropped(), 0U);
 }

@@ -116,8 +116,8 @@ TEST(QosTableTest, ARowReadsTheRunsOwnFiles) {
             "topics": {"dcada_world_observation_r0": {"rexmit_bytes": 300},
                        "dcada_log_report": {"rexmit_bytes": 40}}}})");
   Write(run / "proc" / "robot0.json",
-        R"({"counters": {"topics": {"dcada_world_action": {"rexmit_bytes": 24},
-                                    "dcada_log_status": {"rexmit_bytes": 132}}}})");
+        R"({"counters": {"topics": {"dcada_world_action_r0": {"rexmit_bytes": 24},
+                                    "dcada_log_status_robot0": {"rexmit_bytes": 132}}}})");
   Write(run / "proc" / "coordinator.json",
         R"({"counters": {"topics": {"dcada_team_return": {"rexmit_bytes": 28}}}})");
   Write(run / "wire.json",

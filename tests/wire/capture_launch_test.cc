@@ -73,7 +73,7 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
     EXPECT_GT(t["application"]["serialized_bytes"].get<std::uint64_t>(), 0U) << topic;
     ++compared;
   }
-  EXPECT_EQ(compared, 4 + 1 + 1 + 4);  // observations x4, action, rollout start, team x4
+  EXPECT_EQ(compared, 4 + 4 + 1 + 4);  // observations x4, actions x4, rollout start, team x4
   EXPECT_EQ(wire["channels"]["team"]["application"]["samples_written"], summary["team_messages"]);
   fs::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/protocol/topics.h"
 #include "common/wire/analysis.h"
 #include "common/wire/packet.h"
 
@@ -220,7 +221,9 @@ TEST(Analysis, MapsWritersToChannelsFromSedp) {
 
 TEST(Analysis, TopicChannels) {
   EXPECT_EQ(ChannelOfTopic("dcada_world_observation_r3"), Channel::kObservation);
-  EXPECT_EQ(ChannelOfTopic("dcada_world_action"), Channel::kAction);
+  EXPECT_EQ(ChannelOfTopic("dcada_world_action"), Channel::kAction);  // older captures
+  EXPECT_EQ(ChannelOfTopic(protocol::ActionTopic(3)), Channel::kAction);
+  EXPECT_EQ(ChannelOfTopic(protocol::StatusTopic("robot3")), Channel::kLogger);
   EXPECT_EQ(ChannelOfTopic("dcada_world_rollout_start"), Channel::kRolloutStart);
   EXPECT_EQ(ChannelOfTopic("dcada_world_x"), Channel::kWorldOther);
   EXPECT_EQ(ChannelOfTopic("dcada_team_decision"), Channel::kTeam);
