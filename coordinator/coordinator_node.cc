@@ -56,12 +56,21 @@ class CoordinatorNode : internal::NodeBase {
       status_readers_.push_back(MakeReader(MakeTopic(p, &dcada_dds_ProcessStatus_desc, topic),
                                            &dcada_dds_ProcessStatus_desc, control_qos_.get(), 1,
                                            [this, key](const void* s) { OnStatus(key, s); }));
+      status_readers_.back()->set_deliver_before_lock(true);  // who is ready
     }
   }
 
   NodeCounters Run() {
     WaitForPeers([this] { return Missing(internal::kStateReady).empty(); },
-                 [this] { return "not ready: " + Missing(internal::kStateReady); });
+                 [this] {
+                   return "not ready: " + Missing(internal::kStateReady) +
+                          (early_failure_.empty() ? "" : "; " + early_failure_);
+                 });
+    // a failure reported before the senders were checked counts only now that they are
+    if (!early_failure_.empty()) {
+      Fail(early_failure_);
+      Abort();
+    }
     const Clock::time_point start = Clock::now();
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
@@ -175,7 +184,13 @@ class CoordinatorNode : internal::NodeBase {
     }
     peers_[{s.role, s.robot}] = s;
     if (s.state == internal::kStateFailed) {
-      Fail(internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)");
+      const std::string failed =
+          internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)";
+      if (locked_) {
+        Fail(failed);
+      } else if (early_failure_.empty()) {
+        early_failure_ = failed;
+      }
     }
   }
 
@@ -238,6 +253,7 @@ class CoordinatorNode : internal::NodeBase {
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
   protocol::Outbox out_;
   Clock::time_point last_report_ = Clock::now();
+  std::string early_failure_;  // a failed status before the peers were checked
 };
 
 }  // namespace

@@ -44,6 +44,9 @@ struct RunOptions {
 /// DIR/episodes.jsonl and DIR/summary.json (last) and prints the summary as one JSON line.
 int RunRun(const RunOptions& opts, std::ostream& out);
 
+/// The launcher's DDS Security mode when none is given (docs/SECURITY.md §Costs says why).
+inline constexpr const char* kDefaultSecurity = "sign";
+
 struct LaunchOptions {
   RunOptions run;         ///< the experiment and the result directory, as for `dcada run`
   std::string transport;  ///< Cyclone DDS XML profile (configs/transport/<name>.xml)
@@ -56,6 +59,10 @@ struct LaunchOptions {
   std::optional<int> omit_robot;  ///< test hook: robot I is not started
   double timeout_s = 0;           ///< the whole run; 0: none
   bool capture = false;  ///< record the domain's traffic on lo: DIR/capture.pcap, then `wire`
+  /// DDS Security: off, sign or encrypt (docs/SECURITY.md)
+  std::string security = kDefaultSecurity;
+  /// a persistent security directory (dcada security init); empty: a fresh one per run
+  std::string security_dir;
 };
 /// `dcada launch`: the distributed run of one experiment: writes DIR/experiment.pbtxt, starts
 /// dcada_sim_server, four dcada_robot_agent and dcada_coordinator (logs in DIR/logs/), and
@@ -93,6 +100,22 @@ struct ReportOptions {
 /// `dcada report`: report.md and one CSV per table from every summary.json under the
 /// directories; PNG figures when python3 with matplotlib is available (a warning otherwise).
 int RunReport(const ReportOptions& opts, std::ostream& out);
+
+struct SecurityInitOptions {
+  std::string dir;
+  int robots = 4;
+  int domain = 0;
+  std::string protection = "sign";
+  int valid_days = 365;
+};
+/// `dcada security init DIR`: the DDS Security files of a run's processes (docs/SECURITY.md).
+int RunSecurityInit(const SecurityInitOptions& opts, std::ostream& out);
+/// The identities of a run's processes: sim_server, robot0 .. robot<robots-1>, coordinator.
+std::vector<std::string> RunIdentities(int robots);
+/// The security directory of a launch in `mode` (off: empty): `security_dir` checked for every
+/// identity and the domain, or a fresh set for this run in RUN/security. Throws naming the file.
+std::filesystem::path PrepareSecurity(const std::string& mode, const std::string& security_dir,
+                                      const std::filesystem::path& run, int domain);
 
 struct WireOptions {
   std::string run_dir;  ///< the run directory (results and capture)

@@ -24,7 +24,8 @@ int Run(int argc, char** argv) {
   const std::vector<cli::Subcommand> commands = {
       cli::RegisterDescribe(app), cli::RegisterRollout(app), cli::RegisterPretrain(app),
       cli::RegisterRun(app),      cli::RegisterLaunch(app),  cli::RegisterSweep(app),
-      cli::RegisterReport(app),   cli::RegisterWire(app),    cli::RegisterQosSweep(app)};
+      cli::RegisterReport(app),   cli::RegisterWire(app),    cli::RegisterQosSweep(app),
+      cli::RegisterSecurity(app)};
 
   // --help prints and exits 0; every command-line error exits 2, as documented
   try {

@@ -51,7 +51,7 @@ std::string Executable(const fs::path& dir, const std::string& name) {
 
 // the six processes of a run in start order: simulator, robots, coordinator (last)
 std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::path& run_dir,
-                                          int domain) {
+                                          int domain, const fs::path& security_dir) {
   const fs::path bin = BinDir(opts);
   const fs::path run = fs::absolute(run_dir);
   const auto spec = [&](const std::string& name, const std::string& exe) {
@@ -64,6 +64,7 @@ std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::p
               std::to_string(domain),
               "--run-dir",
               run.string()};
+    if (!security_dir.empty()) s.argv.insert(s.argv.end(), {"--security-dir", security_dir});
     s.log_path = run / "logs" / (name + ".log");
     return s;
   };
@@ -114,11 +115,13 @@ Json ProcessJson(const launch::ChildResult& r, const fs::path& run) {
 }
 
 void WriteProcessesJson(const fs::path& run, const launch::Supervisor& sup, int domain,
-                        const launch::Outcome& outcome, const std::string& message, double wall_s) {
+                        const std::string& security, const launch::Outcome& outcome,
+                        const std::string& message, double wall_s) {
   Json j;
   j["outcome"] = launch::OutcomeName(outcome.kind);
   j["message"] = message;
   j["domain"] = domain;
+  j["security"] = security;
   j["wall_s"] = wall_s;
   j["processes"] = Json::array();
   for (std::size_t i = 0; i < sup.size(); ++i) {
@@ -212,6 +215,15 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->add_flag("--capture", opts->capture,
                 "record the run's DDS traffic on lo into DIR/capture.pcap (needs root or "
                 "CAP_NET_RAW) and write DIR/wire.json and DIR/wire.md at the end (dcada wire)");
+  cmd->add_option("--security", opts->security,
+                  "DDS Security: off, sign (authenticated, access-controlled, signed data) or "
+                  "encrypt (the same, data encrypted); default " +
+                      std::string(kDefaultSecurity) + " (docs/SECURITY.md)")
+      ->check(CLI::IsMember({"off", "sign", "encrypt"}));
+  cmd->add_option("--security-dir", opts->security_dir,
+                  "use this security directory (dcada security init; the same on every host) "
+                  "instead of a fresh one in DIR/security")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--omit-robot", opts->omit_robot,
                   "test hook: do not start robot I (a robot that never appears)")
       ->check(CLI::Range(0, kRobots - 1));
@@ -244,7 +256,13 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   const fs::path run = opts.run.out;
   launch::DomainLock domain_lock;
   const int domain = ChooseDomainId(opts, &domain_lock);
-  const std::vector<launch::ChildSpec> specs = ChildSpecs(opts, run, domain);
+  // DDS Security: a fresh PKI for this run (or the user's, checked) before anything starts
+  const fs::path security_dir = PrepareSecurity(opts.security, opts.security_dir, run, domain);
+  if (!security_dir.empty()) {
+    spdlog::info("launch: DDS Security '{}' with the identities in {}", opts.security,
+                 security_dir.string());
+  }
+  const std::vector<launch::ChildSpec> specs = ChildSpecs(opts, run, domain, security_dir);
   if (opts.omit_robot) {
     spdlog::info("launch: robot{} is not started (--omit-robot)", *opts.omit_robot);
   }
@@ -299,7 +317,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  WriteProcessesJson(run, sup, domain, outcome, message, wall_s);
+  WriteProcessesJson(run, sup, domain, opts.security, outcome, message, wall_s);
   LogProcessTable(sup);
   if (!summary_ok) {
     spdlog::error("launch: failed: {}", message);

@@ -57,10 +57,13 @@ std::string ReadText(const fs::path& path) {
   return s.str();
 }
 
-// a variant is done when its directory holds this very experiment's results
-bool Finished(const fs::path& dir, const std::string& experiment_text, bool capture) {
+// a variant is done when its directory holds this very experiment's results, launched with
+// the same security
+bool Finished(const fs::path& dir, const std::string& experiment_text, bool capture,
+              const std::string& security) {
   return fs::exists(dir / "summary.json") && (!capture || fs::exists(dir / "wire.json")) &&
-         ReadText(dir / "experiment.pbtxt") == experiment_text;
+         ReadText(dir / "experiment.pbtxt") == experiment_text &&
+         sweep::ReadQosRow(dir).security == security;
 }
 
 std::string Duration(double s) {
@@ -158,7 +161,8 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
     const fs::path run_dir = dir / "runs" / v.name;
     const std::string tag =
         "[" + std::to_string(i + 1) + "/" + std::to_string(variants.size()) + "] " + v.name;
-    if (Finished(run_dir, config::ExperimentToText(exp), base.capture)) {
+    if (Finished(run_dir, config::ExperimentToText(exp), base.capture,
+                 v.security.value_or(base.security))) {
       spdlog::info("qos-sweep: {}: already finished in {}; kept", tag, run_dir.string());
     } else {
       LaunchOptions launch = base;
@@ -168,6 +172,7 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
       launch.team_qos = exp.transport.team.name;
       launch.logger_qos = exp.transport.logger.name;
       launch.action_timeout_ms = exp.transport.action_timeout_ms;
+      if (v.security) launch.security = *v.security;
       spdlog::info("qos-sweep: {}: {} ({})", tag, v.description, run_dir.string());
       const auto start = Clock::now();
       std::ostringstream summary_line;

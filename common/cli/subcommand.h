@@ -46,6 +46,7 @@ Subcommand RegisterSweep(CLI::App& app);
 Subcommand RegisterReport(CLI::App& app);
 Subcommand RegisterWire(CLI::App& app);
 Subcommand RegisterQosSweep(CLI::App& app);
+Subcommand RegisterSecurity(CLI::App& app);
 
 /// Adds --config (named config_flag), --env, --level and --stress, and --seed when with_seed.
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,

@@ -91,6 +91,7 @@ class NodeBase {
   std::unique_ptr<SampleReader> control_reader_;
 
   std::string error_;
+  bool locked_ = false;  ///< the senders are checked (WaitForPeers has returned)
   bool ended_ = false;
   Clock::time_point last_message_ = Clock::now();
   NodeCounters counters_;
@@ -113,7 +114,6 @@ class NodeBase {
   std::vector<const Writer*> writers_;
   std::vector<SampleReader*> readers_;
   std::vector<Endpoint> endpoints_;
-  bool locked_ = false;
 };
 
 }  // namespace dcada::dds::internal

@@ -43,6 +43,10 @@ std::size_t SampleReader::TakeAll() {
                                  "in the run's domain)");
       }
       if (!info.valid_data) continue;
+      if (!locked_ && !deliver_before_lock_) {
+        ++dropped_before_lock_;
+        continue;
+      }
       ++handed;
       on_sample_(samples_[static_cast<std::size_t>(i)]);
     }

@@ -19,6 +19,7 @@ struct QosVariant {
   std::string description;
   std::optional<std::string> transport, world_qos, team_qos, logger_qos;
   std::optional<double> action_timeout_ms;
+  std::optional<std::string> security;  ///< DDS Security of the launch (not an experiment field)
 
   /// The variant's fields as experiment overrides (on top of `base`).
   config::Overrides Apply(config::Overrides base) const;

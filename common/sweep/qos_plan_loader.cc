@@ -38,6 +38,7 @@ QosVariant ToVariant(const Checker& c) {
   if (c.Has("action_timeout_ms")) {
     v.action_timeout_ms = c.Real("action_timeout_ms", R::Closed(0.0, 60000.0));
   }
+  if (c.Has("security")) v.security = c.OneOf("security", {"off", "sign", "encrypt"});
   return v;
 }
 

@@ -1,5 +1,7 @@
 #include "common/sweep/qos_table.h"
 
+#include <algorithm>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -55,9 +57,12 @@ QosRow ReadRow(const fs::path& run_dir, fs::path* reading) {
     row.reward = Optional(*s, "mean_reward");
     row.success = Optional(*s, "success_rate");
     row.progress = Optional(*s, "mean_progress");
-  } else if (const auto p = ReadJson(*reading = run_dir / "processes.json")) {
-    row.error = Get<std::string>(*p, "message", "no summary.json");
-  } else {
+  }
+  if (const auto p = ReadJson(*reading = run_dir / "processes.json")) {
+    if (!row.ok) row.error = Get<std::string>(*p, "message", "no summary.json");
+    row.security = Get<std::string>(*p, "security", "off");
+    if (row.ok) row.setup_s = std::max(0.0, Get<double>(*p, "wall_s", 0.0) - row.wall_s);
+  } else if (!row.ok) {
     row.error = "not run";
   }
   std::error_code ec;
@@ -122,9 +127,11 @@ Table QosTable(const std::vector<QosRow>& rows) {
               "transport",
               "world_qos",
               "action_timeout_ms",
+              "security",
               "status",
               "steps",
               "wall_s",
+              "setup_s",
               "steps_per_s",
               "rtt_p50_us",
               "rtt_p99_us",
@@ -150,9 +157,11 @@ Table QosTable(const std::vector<QosRow>& rows) {
                       r.transport,
                       r.world_qos,
                       Num(r.action_timeout_ms, 1),
+                      r.security,
                       r.ok ? "ok" : "failed",
                       Num(r.steps),
                       Num(r.wall_s, 3),
+                      Num(r.setup_s, 3),
                       Num(r.steps_per_s, 1),
                       Num(r.rtt_p50_us, 1),
                       Num(r.rtt_p99_us, 1),
@@ -177,9 +186,9 @@ Table QosTable(const std::vector<QosRow>& rows) {
 Table QosMarkdownTable(const std::vector<QosRow>& rows) {
   Table t;
   t.name = "qos_sweep";
-  t.header = {"variant",      "steps/s", "RTT p50 ms",  "RTT p99 ms",     "fallbacks",
-              "world B/step", "team B",  "discovery B", "rexmit world B", "rexmit team B",
-              "reward",       "success", "progress"};
+  t.header = {"variant",        "security",      "steps/s",      "setup s", "RTT p50 ms",
+              "RTT p99 ms",     "fallbacks",     "world B/step", "team B",  "discovery B",
+              "rexmit world B", "rexmit team B", "reward",       "success", "progress"};
   for (const QosRow& r : rows) {
     if (!r.ok) {
       std::vector<std::string> cells(t.header.size(), "");
@@ -192,13 +201,13 @@ Table QosMarkdownTable(const std::vector<QosRow>& rows) {
         r.wire && r.steps > 0
             ? Fixed(static_cast<double>(r.wire->world) / static_cast<double>(r.steps), 0)
             : "-";
-    t.rows.push_back({r.variant, Fixed(r.steps_per_s, 0), Fixed(r.rtt_p50_us / 1000.0, 2),
-                      Fixed(r.rtt_p99_us / 1000.0, 2), std::to_string(r.fallback_actions), per_step,
-                      r.wire ? std::to_string(r.wire->team) : "-",
-                      r.wire ? std::to_string(r.wire->discovery) : "-",
-                      std::to_string(r.rexmit.world), std::to_string(r.rexmit.team),
-                      r.reward ? Fixed(*r.reward, 1) : "-", r.success ? Fixed(*r.success, 3) : "-",
-                      r.progress ? Fixed(*r.progress, 3) : "-"});
+    t.rows.push_back(
+        {r.variant, r.security, Fixed(r.steps_per_s, 0), Fixed(r.setup_s, 2),
+         Fixed(r.rtt_p50_us / 1000.0, 2), Fixed(r.rtt_p99_us / 1000.0, 2),
+         std::to_string(r.fallback_actions), per_step, r.wire ? std::to_string(r.wire->team) : "-",
+         r.wire ? std::to_string(r.wire->discovery) : "-", std::to_string(r.rexmit.world),
+         std::to_string(r.rexmit.team), r.reward ? Fixed(*r.reward, 1) : "-",
+         r.success ? Fixed(*r.success, 3) : "-", r.progress ? Fixed(*r.progress, 3) : "-"});
   }
   return t;
 }
@@ -222,10 +231,12 @@ std::string QosJsonLines(const std::vector<QosRow>& rows) {
         {"transport", r.transport},
         {"world_qos", r.world_qos},
         {"action_timeout_ms", r.action_timeout_ms},
+        {"security", r.security},
         {"ok", r.ok},
         {"error", r.error},
         {"steps", r.steps},
         {"wall_s", r.wall_s},
+        {"setup_s", r.setup_s},
         {"steps_per_s", r.steps_per_s},
         {"step_rtt_p50_us", r.rtt_p50_us},
         {"step_rtt_p99_us", r.rtt_p99_us},

@@ -25,7 +25,9 @@ struct QosRow {
   double action_timeout_ms = 0;
   // what the run's files say
   bool ok = false;
-  std::string error;  ///< why the run did not finish (processes.json), when !ok
+  std::string error;     ///< why the run did not finish (processes.json), when !ok
+  std::string security;  ///< the launch's DDS Security mode (processes.json)
+  double setup_s = 0;    ///< the launch's wall time less the run's: start-up and shutdown
   std::uint64_t steps = 0;
   double wall_s = 0, steps_per_s = 0;
   double rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;  ///< the simulator's step round trip
