@@ -136,12 +136,32 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "the run's DDS domain id")->required();
   app.add_option("--security-dir", security_dir, "take identity --identity of this directory");
   app.add_option("--identity", identity, "e.g. robot1");
+  std::string own_ca;
+  app.add_option("--own-ca", own_ca,
+                 "make a CA of its own in this directory, with an identity 'rogue' allowed to "
+                 "read and write every topic it attacks, and use it");
   app.add_option("--seconds", seconds, "give up after this long (SIGTERM ends it earlier)");
   app.add_option("--out", out, "the JSON result file")->required();
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);
 
+  if (!own_ca.empty()) {
+    dcada::security::PkiOptions o;
+    o.domain = static_cast<std::uint32_t>(domain);
+    o.ca_prefix = "rogue";
+    dcada::security::Grant all{"rogue", {}, {}};
+    for (const std::string& t :
+         {protocol::ObservationTopic(0), std::string(protocol::kReportTopic),
+          std::string(protocol::kDecisionTopic), protocol::ActionTopic(0),
+          std::string(protocol::kControlTopic), protocol::StatusTopic(protocol::kSimProcess)}) {
+      all.publish.push_back(t);
+      all.subscribe.push_back(t);
+    }
+    dcada::security::InitSecurityDir(own_ca, o, {all});
+    security_dir = own_ca;
+    identity = "rogue";
+  }
   dcada::dds::QosPtr pqos(dds_create_qos(), dds_delete_qos);
   if (!security_dir.empty()) {
     for (const auto& [name, value] :

@@ -1,5 +1,6 @@
 // The protocol enforced (docs/SECURITY.md): a secured run with a hostile participant in its
-// domain (dcada_rogue: no certificate, a certificate of another CA, a valid robot 1 identity)
+// domain (dcada_rogue: no certificate, an identity of its own CA that grants it every topic, a
+// valid robot 1 identity)
 // reads nothing, none of its writes is accepted and the run ends as an undisturbed one; without
 // security the same rogue fails the run naming the topic; bad security files stop the launch
 // before any process starts, naming the file.
@@ -73,12 +74,10 @@ TEST_P(RogueTest, ASecuredRunGivesARogueNothingAndTakesNothingFromIt) {
   SecurityInit(pki, domain, tmp.path() / "init.log");
   std::vector<std::string> identity;
   if (mode.with_identity) {
-    fs::path dir = pki;
-    if (!mode.run_ca) {
-      dir = tmp.path() / "other";  // another identity CA and permissions CA
-      SecurityInit(dir, domain, tmp.path() / "init-other.log");
-    }
-    identity = {"--security-dir", dir.string(), "--identity", "robot1"};
+    // the run's robot 1, or the rogue's own CA granting it every topic it attacks
+    identity = mode.run_ca ? std::vector<std::string>{"--security-dir", pki.string(), "--identity",
+                                                      "robot1"}
+                           : std::vector<std::string>{"--own-ca", (tmp.path() / "own").string()};
   }
   const std::string expected = Undisturbed(tmp.path());
   ASSERT_FALSE(expected.empty());
@@ -104,8 +103,10 @@ TEST_P(RogueTest, ASecuredRunGivesARogueNothingAndTakesNothingFromIt) {
     if (mode.with_identity && mode.run_ca) {
       // robot 1's permissions grant none of these topics: Cyclone refuses the endpoint
       EXPECT_FALSE(a[w]["created"].get<bool>()) << r.dump();
-    } else if (!mode.with_identity) {
-      EXPECT_GT(a[w]["written"].get<int>(), 0) << r.dump();  // it tried
+    } else {
+      // created (its own CA grants it everything, or no security at all), and it tried
+      EXPECT_TRUE(a[w]["created"].get<bool>()) << r.dump();
+      EXPECT_GT(a[w]["written"].get<int>(), 0) << r.dump();
     }
   }
   EXPECT_FALSE(a["read"]["created"].get<bool>() && mode.with_identity && mode.run_ca);
@@ -117,7 +118,7 @@ TEST_P(RogueTest, ASecuredRunGivesARogueNothingAndTakesNothingFromIt) {
 std::string ModeName(const ::testing::TestParamInfo<Mode>& p) { return p.param.name; }
 INSTANTIATE_TEST_SUITE_P(EveryIdentity, RogueTest,
                          ::testing::Values(Mode{"NoCertificate", false, false},
-                                           Mode{"AnotherCa", true, false},
+                                           Mode{"OwnCaGrantingEverything", true, false},
                                            Mode{"ValidRobot1Identity", true, true}),
                          ModeName);
 
