@@ -7,6 +7,7 @@
 # joint steps/s, round trips (the distributed simulator's steps) per joint step and, when this machine can
 # capture on lo (root or CAP_NET_RAW; DCADA_BENCH_CAPTURE=0 turns it off), RTPS bytes on the
 # wire per joint step (world channel and all channels, from `dcada wire`).
+# The launches run without DDS Security unless DCADA_BENCH_SECURITY=sign|encrypt.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="${DCADA_BUILD_DIR:-$here/build}"
@@ -24,7 +25,8 @@ for m in "${methods[@]}"; do
     flags=(--env mapping --level H3 --method "$m" --seed 0 --budget "$budget" --max-batch "$b"
       --log-level warn)
     "$bin/dcada" run "${flags[@]}" --out "$out/$m/run-$b" > /dev/null
-    "$bin/dcada" launch "${flags[@]}" "${capture[@]}" --out "$out/$m/launch-$b" > /dev/null
+    "$bin/dcada" launch "${flags[@]}" "${capture[@]}" --security "${DCADA_BENCH_SECURITY:-off}" \
+      --out "$out/$m/launch-$b" > /dev/null
     # the capture is large; keep only its analysis
     rm -f "$out/$m/launch-$b/capture.pcap"
   done

@@ -3,7 +3,8 @@
 #   deploy/bench_distributed.sh [BUDGET] [extra dcada flags...]
 # Runs `dcada run` and `dcada launch` (six processes over Cyclone DDS on loopback) on mapping H3
 # DC-Ada, checks that their episodes.jsonl are identical, and prints joint steps/s of both, the
-# ratio, and each process's CPU time and peak resident memory.
+# ratio, and each process's CPU time and peak resident memory. The launch runs without DDS
+# Security unless DCADA_BENCH_SECURITY=sign|encrypt (docs/SECURITY.md §Costs has those).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="${DCADA_BUILD_DIR:-$here/build}"
@@ -13,7 +14,8 @@ out=$(mktemp -d "${TMPDIR:-/tmp}/dcada-bench-XXXXXX")
 trap 'rm -rf "$out"' EXIT
 flags=(--env mapping --level H3 --method dcada --seed 0 --budget "$budget" "$@")
 "$bin/dcada" run "${flags[@]}" --out "$out/inprocess" --log-level warn > /dev/null
-"$bin/dcada" launch "${flags[@]}" --out "$out/distributed" --log-level warn > /dev/null
+"$bin/dcada" launch "${flags[@]}" --security "${DCADA_BENCH_SECURITY:-off}" \
+  --out "$out/distributed" --log-level warn > /dev/null
 if cmp -s "$out/inprocess/episodes.jsonl" "$out/distributed/episodes.jsonl"; then
   same=yes
 else

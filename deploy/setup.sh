@@ -26,7 +26,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  libpcap-dev
+  libpcap-dev libssl-dev
   python3 python3-matplotlib
 )
 

@@ -6,6 +6,8 @@
 # prints a Markdown table: team-channel bytes vs the 8-bytes-per-return proxy, world bytes per
 # step, discovery bytes, and the team channel against what sharing observations would cost.
 # A method whose wire.json exists is not run again.
+# Without DDS Security unless DCADA_WIRE_SECURITY=sign|encrypt (signed payloads carry the crypto
+# header and footer; encrypted ones cannot be attributed to channels: docs/SECURITY.md).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="${DCADA_BUILD_DIR:-$here/build}"
@@ -17,7 +19,8 @@ for m in dcada shared obs_norm random_perturb local_ft; do
   [ -f "$out/$m/wire.json" ] && continue
   echo "wire_methods: $m (budget $budget)" >&2
   "$bin/dcada" launch --capture --env mapping --level H3 --seed 0 --method "$m" \
-    --budget "$budget" --out "$out/$m" --log-level warn "$@" > /dev/null
+    --security "${DCADA_WIRE_SECURITY:-off}" --budget "$budget" --out "$out/$m" --log-level warn \
+    "$@" > /dev/null
   rm -f "$out/$m/capture.pcap"
 done
 /usr/bin/python3 - "$out" <<'PY'

@@ -85,6 +85,7 @@ std::unique_ptr<SampleReader> NodeBase::MakeReader(dds_entity_t topic,
                                                    const dds_qos_t* qos, int writers,
                                                    SampleReader::Callback cb) {
   auto r = std::make_unique<SampleReader>(participant_.get(), topic, desc, qos, std::move(cb));
+  r->set_deliver_before_lock(false);  // nothing before the senders are checked
   runner_.Add(r.get());
   readers_.push_back(r.get());
   endpoints_.push_back({r->get(), false, TopicName(topic), writers, true, {}});

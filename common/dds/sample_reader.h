@@ -34,9 +34,10 @@ class SampleReader {
   std::vector<dds_instance_handle_t> MatchedWriters() const;
   /// From now on only `writers` (publication handles) may deliver: a sample of any other writer
   /// (a participant that joined later) is not handed over, and TakeAll throws naming the topic
-  /// and the writer (docs/SECURITY.md §Checked senders). Before, samples are dropped (counted
-  /// in dropped_before_lock) unless deliver_before_lock: the run sends nothing to a node before
-  /// its peers are checked, except the process statuses that tell the coordinator who is ready.
+  /// and the writer (docs/SECURITY.md §Checked senders). Before, samples are handed over only
+  /// with deliver_before_lock (the default; the nodes turn it off for every reader but the
+  /// coordinator's process statuses: the run sends a node nothing before its peers are
+  /// checked), else dropped and counted in dropped_before_lock.
   void LockWriters(std::vector<dds_instance_handle_t> writers);
   void set_deliver_before_lock(bool deliver) { deliver_before_lock_ = deliver; }
   std::uint64_t dropped_before_lock() const { return dropped_before_lock_; }
@@ -63,7 +64,7 @@ class SampleReader {
   std::uint64_t taken_ = 0;
   std::string topic_;
   bool locked_ = false;
-  bool deliver_before_lock_ = false;
+  bool deliver_before_lock_ = true;
   std::uint64_t dropped_before_lock_ = 0;
   std::vector<dds_instance_handle_t> allowed_;
 };

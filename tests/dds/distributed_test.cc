@@ -110,7 +110,10 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
   const fs::path dist = tmp.path() / "run";
   const std::uint32_t domain = TestDomain(1);
   std::vector<std::string> args = RunFlags("dcada", "20000");
-  args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain)});
+  // without DDS Security: the observer has no identity of the run (tests/security has the
+  // secured runs)
+  args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
+                             "--security", "off"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   const auto by_participant = ReaderTopicsByParticipant(domain, &launcher);
 

@@ -141,7 +141,9 @@ TEST_F(LaunchCommandTest, SuccessWritesTheRunDirectory) {
 
   // the contract: each process's arguments
   const std::string run = fs::absolute(run_).string();
-  const std::string common = "--config " + run + "/experiment.pbtxt --domain 217 --run-dir " + run;
+  // (DDS Security by default: a fresh PKI of the run's)
+  const std::string common = "--config " + run + "/experiment.pbtxt --domain 217 --run-dir " +
+                             run + " --security-dir " + run + "/security";
   EXPECT_EQ(ReadFile(run_ / "args.sim_server"), common + "\n");
   EXPECT_EQ(ReadFile(run_ / "args.robot2"), common + " --robot 2\n");
   EXPECT_EQ(ReadFile(run_ / "args.coordinator"), common + "\n");
@@ -150,6 +152,8 @@ TEST_F(LaunchCommandTest, SuccessWritesTheRunDirectory) {
   const nlohmann::json p = Processes();
   EXPECT_EQ(p["outcome"], "success");
   EXPECT_EQ(p["domain"], 217);
+  EXPECT_EQ(p["security"], "sign");
+  EXPECT_TRUE(fs::exists(run_ / "security" / "robot2" / "key.pem"));
   ASSERT_EQ(p["processes"].size(), 6U);
   for (std::size_t i = 0; i < 6; ++i) {
     const nlohmann::json& e = p["processes"][i];

@@ -33,7 +33,9 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
   const fs::path source(DCADA_SOURCE_DIR);
   const std::string command =
       std::string(DCADA_BINARY_DIR)
-          .append("/dcada launch --capture --timeout 90 --config ")
+          // without DDS Security: signed payloads carry the crypto header and footer, so the
+          // payload sizes would differ from the application's by design (docs/SECURITY.md)
+          .append("/dcada launch --capture --security off --timeout 90 --config ")
           .append((source / "tests/wire/fixtures/small_run/experiment.pbtxt").string())
           .append(" --out ")
           .append(dir.string())
