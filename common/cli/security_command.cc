@@ -57,7 +57,7 @@ fs::path PrepareSecurity(const std::string& mode, const std::string& security_di
   const int robots = protocol::kNumRobots;
   if (security_dir.empty()) {
     // a fresh set for this run only, in the run directory
-    const fs::path dir = fs::absolute(run / "security");
+    fs::path dir = fs::absolute(run / "security");
     fs::remove_all(dir);
     security::PkiOptions o;
     o.domain = static_cast<std::uint32_t>(domain);
@@ -68,7 +68,7 @@ fs::path PrepareSecurity(const std::string& mode, const std::string& security_di
     return dir;
   }
   // a persistent set (the multi-host case): every identity of the run, for this domain
-  const fs::path dir = fs::absolute(security_dir);
+  fs::path dir = fs::absolute(security_dir);
   if (!GovernanceAllows(dir, domain)) {
     throw std::invalid_argument((dir / "governance.xml").string() + ": does not allow domain " +
                                 std::to_string(domain) + "; pass the domain it was made for " +

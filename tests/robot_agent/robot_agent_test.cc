@@ -351,7 +351,7 @@ TEST(RobotAgentTest, TeamMessagesApplyInSequenceOrder) {
   // the same messages in a fixed shuffled order
   std::vector<std::size_t> order(msgs.size());
   std::iota(order.begin(), order.end(), 0);
-  std::mt19937 gen(7);
+  std::mt19937 gen(7);  // NOLINT(cert-msc51-cpp): the same shuffled order in every run
   std::shuffle(order.begin(), order.end(), gen);
   ASSERT_NE(order[0], 0U);
   for (const std::size_t k : order) deliver(shuffled, msgs[k]);

@@ -128,7 +128,9 @@ std::uint64_t TakeAll(dds_entity_t reader) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"dcada_rogue: a hostile participant in a run's DDS domain (security tests)"};
   int domain = 0;
   std::string security_dir, identity, out;
@@ -227,4 +229,15 @@ int main(int argc, char** argv) {
   dds_delete(dom);
   std::ofstream(out) << result.dump(2) << "\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dcada_rogue: " << e.what() << "\n";
+    return 1;
+  }
 }
