@@ -57,6 +57,7 @@ class CoordinatorNode : internal::NodeBase {
                                            &dcada_dds_ProcessStatus_desc, control_qos_.get(), 1,
                                            [this, key](const void* s) { OnStatus(key, s); }));
       status_readers_.back()->set_deliver_before_lock(true);  // who is ready
+      status_keys_.push_back(key);
     }
   }
 
@@ -71,6 +72,14 @@ class CoordinatorNode : internal::NodeBase {
       Fail(early_failure_);
       Abort();
     }
+    // from here on a process that stops showing signs of life is named, and fails the run
+    for (std::size_t i = 0; i < status_readers_.size(); ++i) {
+      const PeerKey& key = status_keys_[i];
+      WatchLiveliness(status_readers_[i].get(),
+                      internal::NodeName(static_cast<Role>(key.first), key.second));
+    }
+    heartbeat_ = [this] { TellOthers(internal::kControlHeartbeat); };
+    watch_liveliness_ = true;
     const Clock::time_point start = Clock::now();
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
@@ -100,8 +109,10 @@ class CoordinatorNode : internal::NodeBase {
                      coordinator_.log().steps_used, options_.experiment.budget,
                      coordinator_.log().nominal_episodes, rate, rate > 0 ? left / rate : 0.0);
       }
-      Woke(runner_.Wait(std::min(next_progress, last_report_ + stall + Clock::duration(1))));
+      Woke(runner_.Wait(std::min(
+          {next_progress, last_report_ + stall + Clock::duration(1), LivelinessDeadline()})));
     }
+    watch_liveliness_ = false;  // the processes end now
     if (!error_.empty()) {
       TellOthers(internal::kControlAbort);
       Abort();
@@ -250,6 +261,7 @@ class CoordinatorNode : internal::NodeBase {
       event_writer_, control_writer_;
   std::unique_ptr<SampleReader> report_reader_;
   std::vector<std::unique_ptr<SampleReader>> status_readers_;
+  std::vector<PeerKey> status_keys_;  // whose status each reader reads
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
   protocol::Outbox out_;
   Clock::time_point last_report_ = Clock::now();

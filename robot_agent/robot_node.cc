@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy_source.h"
@@ -55,6 +57,9 @@ class RobotNode : internal::NodeBase {
 
   NodeCounters Run() {
     WaitForPeers();
+    WatchLiveliness(control_reader_.get(), "the coordinator");
+    heartbeat_ = [this] { PublishStatus(internal::kStateReady); };
+    watch_liveliness_ = true;
     const auto idle = internal::Seconds(transport_.stall_timeout_s);
     while (error_.empty() && !ended_) {
       if (NodeRunner::Clock::now() - last_message_ > idle) {
@@ -63,7 +68,9 @@ class RobotNode : internal::NodeBase {
              " s: are the simulator and the coordinator alive?");
         break;
       }
-      Woke(runner_.Wait(last_message_ + idle + NodeRunner::Clock::duration(1)));
+      Woke(runner_.Wait(
+          std::min(last_message_ + idle + NodeRunner::Clock::duration(1), LivelinessDeadline())));
+      if (ended_) watch_liveliness_ = false;  // the coordinator ends the run, then goes
     }
     UpdateCounters();
     if (!error_.empty()) Abort();

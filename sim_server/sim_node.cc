@@ -77,11 +77,15 @@ class SimNode : internal::NodeBase {
       }
       return d.empty() ? std::string("every robot seen") : d + " not seen";
     });
+    WatchLiveliness(control_reader_.get(), "the coordinator");
+    heartbeat_ = [this] { PublishStatus(internal::kStateReady); };
+    watch_liveliness_ = true;
     deadline_.MessageReceived(last_message_);
     while (error_.empty() && !ended_) {
       switch (deadline_.Check(sim_.active(), Clock::now())) {
         case Due::kNothing:
-          Woke(runner_.Wait(deadline_.Next(sim_.active())));
+          Woke(runner_.Wait(std::min(deadline_.Next(sim_.active()), LivelinessDeadline())));
+          if (ended_) watch_liveliness_ = false;  // the coordinator ends the run, then goes
           deadline_.MessageReceived(last_message_);
           break;
         case Due::kFallback:

@@ -139,6 +139,8 @@ TransportParams ResolveTransport(const Checker& c) {
   t.robot_timeout_s = c.Real("robot_timeout_s", R::LeftOpen(0.0, 3600.0));
   t.discovery_timeout_s = c.Real("discovery_timeout_s", R::LeftOpen(0.0, 3600.0));
   t.stall_timeout_s = c.Real("stall_timeout_s", R::LeftOpen(0.0, 86400.0));
+  t.liveliness_lease_s = c.Real("liveliness_lease_s", R::Closed(0.05, 3600.0));
+  t.hang_timeout_s = c.Real("hang_timeout_s", R::Closed(0.0, 86400.0));
   if (t.action_timeout_ms / 1000.0 >= t.robot_timeout_s) {
     c.Fail("action_timeout_ms", "must be below robot_timeout_s");
   }
@@ -156,6 +158,8 @@ schema::TransportConfig TransportToProto(const TransportParams& t) {
   p.set_robot_timeout_s(t.robot_timeout_s);
   p.set_discovery_timeout_s(t.discovery_timeout_s);
   p.set_stall_timeout_s(t.stall_timeout_s);
+  p.set_liveliness_lease_s(t.liveliness_lease_s);
+  p.set_hang_timeout_s(t.hang_timeout_s);
   return p;
 }
 

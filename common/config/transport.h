@@ -35,6 +35,13 @@ struct TransportParams {
   double robot_timeout_s = 10;
   double discovery_timeout_s = 20;
   double stall_timeout_s = 30;
+  /// The DDS liveliness lease of every process's status writer and of the coordinator's
+  /// run-control writer: a process that shows no sign of life for this long (stopped, hung, cut
+  /// off) is reported at once, naming it.
+  double liveliness_lease_s = 1;
+  /// A process lost for this much longer fails the run, naming it (a process that is merely
+  /// slow comes back before).
+  double hang_timeout_s = 8;
   bool operator==(const TransportParams&) const = default;
 };
 

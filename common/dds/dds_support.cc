@@ -61,8 +61,9 @@ QosPtr MakeQos(const config::QosProfile& p) {
   return q;
 }
 
-QosPtr ControlQos() {
+QosPtr ControlQos(double lease_s) {
   config::QosProfile p;
+  p.liveliness_lease_ms = lease_s * 1000.0;
   p.reliability = config::Reliability::kReliable;
   p.history_depth = 1;
   p.durability = config::Durability::kTransientLocal;

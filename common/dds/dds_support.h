@@ -44,8 +44,10 @@ using QosPtr = std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)>;
 /// Every policy of the profile set explicitly (Cyclone's reader and writer defaults differ).
 QosPtr MakeQos(const config::QosProfile& profile);
 /// The fixed QoS of the control plane (ProcessStatus, RunControl): reliable, transient-local,
-/// keep-last 1 per instance, so a late joiner still sees the latest state of every process.
-QosPtr ControlQos();
+/// keep-last 1 per instance, so a late joiner still sees the latest state of every process;
+/// automatic liveliness with `lease_s` (0: infinite), so a reader notices a writer's process
+/// that stopped.
+QosPtr ControlQos(double lease_s = 0);
 
 /// The participant QoS of DDS Security identity `identity` of the security directory `dir`
 /// (docs/SECURITY.md), after checking its files (a clear error naming the file); null (no

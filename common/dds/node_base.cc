@@ -1,5 +1,6 @@
 #include "common/dds/node_base.h"
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -62,7 +63,7 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       world_qos_(MakeQos(transport_.world)),
       team_qos_(MakeQos(transport_.team)),
       logger_qos_(MakeQos(transport_.logger)),
-      control_qos_(ControlQos()) {
+      control_qos_(ControlQos(transport_.liveliness_lease_s)) {
   // the process's own status topic: only the coordinator reads it (and tools that watch)
   status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc,
                             protocol::StatusTopic(ProcessName(role, options.robot)));
@@ -90,6 +91,57 @@ std::unique_ptr<SampleReader> NodeBase::MakeReader(dds_entity_t topic,
   readers_.push_back(r.get());
   endpoints_.push_back({r->get(), false, TopicName(topic), writers, true, {}});
   return r;
+}
+
+void NodeBase::WatchLiveliness(const SampleReader* reader, std::string who) {
+  runner_.WatchLiveliness(reader->get());
+  liveliness_.push_back({reader, std::move(who)});
+}
+
+void NodeBase::CheckLiveliness(Clock::time_point now) {
+  for (Liveliness& l : liveliness_) {
+    dds_liveliness_changed_status_t st{};
+    if (dds_get_liveliness_changed_status(l.reader->get(), &st) < 0) continue;
+    const bool alive = st.alive_count > 0;
+    if (alive) {
+      if (l.lost) {
+        spdlog::info("{}: {} is back after {:.1f} s", name_, l.who,
+                     std::chrono::duration<double>(now - l.lost_at).count());
+      }
+      l.seen = true;
+      l.lost = false;
+      continue;
+    }
+    if (!l.seen || !watch_liveliness_) continue;
+    if (!l.lost) {
+      l.lost = true;
+      l.lost_at = now;
+      spdlog::warn(
+          "{}: {} shows no sign of life for {:.1f} s (stopped, hung or cut off); the "
+          "run fails if it is not back within {:.1f} s",
+          name_, l.who, transport_.liveliness_lease_s, transport_.hang_timeout_s);
+    }
+    if (now >= l.lost_at + Seconds(transport_.hang_timeout_s)) {
+      const std::string msg = fmt::format(
+          "{} stopped: no sign of life for {:.1f} s (its DDS liveliness lease of {:g} s expired "
+          "and it was not back within hang_timeout_s = {:g} s): stopped, hung or cut off",
+          l.who,
+          std::chrono::duration<double>(now - l.lost_at).count() + transport_.liveliness_lease_s,
+          transport_.liveliness_lease_s, transport_.hang_timeout_s);
+      spdlog::error("{}: {}", name_, msg);  // now: stopping the others may take a while
+      Fail(msg);
+    }
+  }
+}
+
+Clock::time_point NodeBase::LivelinessDeadline() const {
+  if (!watch_liveliness_) return Clock::time_point::max();
+  Clock::time_point t = heartbeat_ ? next_heartbeat_ : Clock::time_point::max();
+  for (const Liveliness& l : liveliness_) {
+    if (l.lost)
+      t = std::min(t, l.lost_at + Seconds(transport_.hang_timeout_s) + Clock::duration(1));
+  }
+  return t;
 }
 
 void NodeBase::CheckMatches() {
@@ -145,6 +197,17 @@ NodeBase::~NodeBase() {
 void NodeBase::Woke(NodeRunner::Wake wake) {
   ++counters_.wakeups;
   if (runner_.matches_changed()) CheckMatches();
+  if (watch_liveliness_) {
+    const Clock::time_point now = Clock::now();
+    if (heartbeat_ && now >= next_heartbeat_) {
+      next_heartbeat_ = now + Seconds(transport_.liveliness_lease_s / 3.0);
+      heartbeat_();
+    }
+    // (a loss or return wakes the node; a lost one is watched until its deadline)
+    const bool any_lost = std::any_of(liveliness_.begin(), liveliness_.end(),
+                                      [](const Liveliness& l) { return l.lost; });
+    if (runner_.matches_changed() || any_lost) CheckLiveliness(now);
+  }
   if (wake == NodeRunner::Wake::kStopped) {
     Fail(name_ + ": stopped by " + StopSignalName(StopSignal::Received()));
   } else if (wake == NodeRunner::Wake::kFailed) {

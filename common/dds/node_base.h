@@ -23,6 +23,7 @@ using Clock = NodeRunner::Clock;
 inline constexpr std::uint8_t kStateReady = 0;
 inline constexpr std::uint8_t kStateFinal = 1;
 inline constexpr std::uint8_t kStateFailed = 2;
+inline constexpr std::uint8_t kControlHeartbeat = 0;
 inline constexpr std::uint8_t kControlEnd = 1;
 inline constexpr std::uint8_t kControlAbort = 2;
 
@@ -59,6 +60,18 @@ class NodeBase {
   /// matched now, or a reader of an observation topic, fails the run (CheckMatches).
   void WaitForPeers(const std::function<bool()>& ready = {},
                     const std::function<std::string()>& describe = {});
+  /// From now on, `who` (e.g. "simulator") shows signs of life through `reader`'s writer: its
+  /// loss (no sign for the liveliness lease) is logged at once, naming it; lost for
+  /// hang_timeout_s more, it fails the node (CheckLiveliness, from Woke). Only while
+  /// watch_liveliness_ is set.
+  void WatchLiveliness(const SampleReader* reader, std::string who);
+  /// The node's next liveliness event: its next heartbeat, or the time by which a lost process
+  /// fails it (Clock::time_point::max(): none, outside the run).
+  Clock::time_point LivelinessDeadline() const;
+  /// What the node writes as its sign of life, every lease / 3 while watch_liveliness_ (Cyclone
+  /// 0.10 marks a writer alive again after a loss only when it writes: a lease alone is not
+  /// renewed). Sim and robots: their ProcessStatus; the coordinator: a RunControl heartbeat.
+  std::function<void()> heartbeat_;
   /// Fails the node when a reader matches a writer that is not the run's, or an exact writer
   /// (observations) a reader that is not the run's: before the lock, more than the run has;
   /// after it, any that was not there at the lock. Called at each matched-status change.
@@ -91,7 +104,8 @@ class NodeBase {
   std::unique_ptr<SampleReader> control_reader_;
 
   std::string error_;
-  bool locked_ = false;  ///< the senders are checked (WaitForPeers has returned)
+  bool locked_ = false;            ///< the senders are checked (WaitForPeers has returned)
+  bool watch_liveliness_ = false;  ///< the run is on: a lost peer is a failure
   bool ended_ = false;
   Clock::time_point last_message_ = Clock::now();
   NodeCounters counters_;
@@ -108,6 +122,16 @@ class NodeBase {
     bool exact = true;
     std::vector<dds_instance_handle_t> allowed;  ///< matched at the lock, sorted
   };
+  struct Liveliness {
+    const SampleReader* reader = nullptr;
+    std::string who;
+    bool seen = false;  ///< alive once
+    bool lost = false;
+    Clock::time_point lost_at{};
+  };
+  void CheckLiveliness(Clock::time_point now);
+  Clock::time_point next_heartbeat_{};
+  std::vector<Liveliness> liveliness_;
   /// The failure message for foreign peers of `e` (`matched` in all).
   std::string ForeignEndpoint(const Endpoint& e, std::size_t matched,
                               const std::vector<dds_instance_handle_t>& foreign) const;

@@ -45,7 +45,20 @@ void NodeRunner::WatchSubscriptionMatched(dds_entity_t reader) {
   Watch(reader, DDS_SUBSCRIPTION_MATCHED_STATUS);
 }
 
+void NodeRunner::WatchLiveliness(dds_entity_t reader) {
+  Watch(reader, DDS_LIVELINESS_CHANGED_STATUS);
+}
+
 void NodeRunner::Watch(dds_entity_t entity, std::uint32_t mask) {
+  // one status condition per entity: a second status of it joins the first one's mask
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    Entry& e = entries_[i];
+    if (e.reader != nullptr || e.entity != entity) continue;
+    e.mask |= mask;
+    Check(dds_set_status_mask(entity, e.mask), "setting a status mask");
+    if (!e.attached) Attach(i);
+    return;
+  }
   Check(dds_set_status_mask(entity, mask), "setting a status mask");
   entries_.push_back({nullptr, entity, mask, false});
   Attach(entries_.size() - 1);

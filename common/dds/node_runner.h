@@ -39,6 +39,8 @@ class NodeRunner {
   /// the entity changes, until UnwatchMatches.
   void WatchPublicationMatched(dds_entity_t writer);
   void WatchSubscriptionMatched(dds_entity_t reader);
+  /// Wait returns when the liveliness of a writer the reader matches changes.
+  void WatchLiveliness(dds_entity_t reader);
   void UnwatchMatches();
 
   /// Blocks until something is attached triggers or `deadline` passes (Clock::time_point::max():
@@ -50,7 +52,7 @@ class NodeRunner {
   const std::string& failure() const { return failure_; }
   /// Samples handed over by the last Wait.
   std::size_t taken() const { return taken_; }
-  /// Whether a watched matched status triggered in the last Wait.
+  /// Whether a watched status (matched, liveliness) triggered in the last Wait.
   bool matches_changed() const { return matches_changed_; }
 
   /// Makes every Wait from now on return kStopped (any thread).

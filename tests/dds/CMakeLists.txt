@@ -8,3 +8,7 @@ dcada_add_test(dds_node_runner_test LABEL unit SOURCES node_runner_test.cc LIBS 
 dcada_add_test(dds_stop_test LABEL integration TIMEOUT 300 SOURCES stop_test.cc
                LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
 add_dependencies(dds_stop_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# hung processes: SIGSTOP of a robot (back in time) and of the simulator (beyond the hang timeout)
+dcada_add_test(dds_fault_test LABEL fault TIMEOUT 300 SOURCES fault_test.cc
+               LIBS dcada::launch nlohmann_json::nlohmann_json)
+add_dependencies(dds_fault_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
