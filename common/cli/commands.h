@@ -117,6 +117,13 @@ std::vector<std::string> RunIdentities(int robots);
 std::filesystem::path PrepareSecurity(const std::string& mode, const std::string& security_dir,
                                       const std::filesystem::path& run, int domain);
 
+struct CheckpointRehashOptions {
+  std::vector<std::string> files;
+};
+/// `dcada checkpoint rehash FILE...`: adds the content hash to checkpoints written before they
+/// carried one (config::RehashCheckpoint); one line per file on out.
+int RunCheckpointRehash(const CheckpointRehashOptions& opts, std::ostream& out);
+
 struct WireOptions {
   std::string run_dir;  ///< the run directory (results and capture)
   std::string pcap;     ///< default: RUN_DIR/capture.pcap

@@ -47,6 +47,7 @@ Subcommand RegisterReport(CLI::App& app);
 Subcommand RegisterWire(CLI::App& app);
 Subcommand RegisterQosSweep(CLI::App& app);
 Subcommand RegisterSecurity(CLI::App& app);
+Subcommand RegisterCheckpoint(CLI::App& app);
 
 /// Adds --config (named config_flag), --env, --level and --stress, and --seed when with_seed.
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,

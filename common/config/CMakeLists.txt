@@ -30,4 +30,5 @@ add_library(dcada_config
   "${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc")
 add_library(dcada::config ALIAS dcada_config)
 # the schema stays private: public headers use plain structs only
-target_link_libraries(dcada_config PUBLIC dcada::sim dcada::nn PRIVATE dcada::schema)
+# (dcada::security for SHA-256 only: the checkpoints' content hash, docs/CONFIG.md §Checkpoints)
+target_link_libraries(dcada_config PUBLIC dcada::sim dcada::nn PRIVATE dcada::schema dcada::security)

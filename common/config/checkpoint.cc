@@ -3,7 +3,9 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
+#include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "common/core/atomic_file.h"
 #include "common/core/build_info.h"
 #include "common/schema/checkpoint.pb.h"
+#include "common/security/pki.h"
 
 namespace dcada::config {
 namespace {
@@ -77,7 +80,129 @@ CheckpointMeta MetaFromProto(const schema::Checkpoint& c) {
   return meta;
 }
 
-schema::Checkpoint ReadProto(const fs::path& file) {
+// The canonical bytes that the content hash covers (docs/CONFIG.md §Checkpoints): every field
+// but content_sha256, in a fixed order, integers and floats little-endian, a string as its
+// uint32 length and its bytes, metrics sorted by name.
+class Canonical {
+ public:
+  void U32(std::uint32_t v) { Bytes(v, 4); }
+  void U64(std::uint64_t v) { Bytes(v, 8); }
+  void I32(std::int32_t v) { U32(static_cast<std::uint32_t>(v)); }
+  void F32(float v) { U32(std::bit_cast<std::uint32_t>(v)); }
+  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
+  void Str(const std::string& v) {
+    U32(static_cast<std::uint32_t>(v.size()));
+    bytes_ += v;
+  }
+  void Tensors(const google::protobuf::RepeatedPtrField<schema::Tensor>& tensors) {
+    U32(static_cast<std::uint32_t>(tensors.size()));
+    for (const schema::Tensor& t : tensors) {
+      Str(t.name());
+      U32(static_cast<std::uint32_t>(t.shape_size()));
+      for (const int d : t.shape()) I32(d);
+      U32(static_cast<std::uint32_t>(t.data_size()));
+      for (const float x : t.data()) F32(x);
+    }
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  void Bytes(std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) bytes_ += static_cast<char>((v >> (8 * i)) & 0xffU);
+  }
+  std::string bytes_;
+};
+
+std::string ContentSha256(const schema::Checkpoint& c) {
+  Canonical b;
+  b.Str(c.format());
+  b.Str(c.env());
+  b.Str(c.layout());
+  b.U64(c.layout_hash());
+  b.I32(c.obs_dim());
+  b.I32(c.hidden());
+  b.I32(c.action_dim());
+  b.F32(c.log_std_min());
+  b.F32(c.log_std_max());
+  b.Tensors(c.policy());
+  b.Tensors(c.value());
+  const schema::Provenance& p = c.provenance();
+  b.Str(p.command());
+  b.U64(p.seed());
+  b.U64(p.steps());
+  b.Str(p.git_revision());
+  b.Str(p.created_utc());
+  const std::map<std::string, double> metrics(p.metrics().begin(), p.metrics().end());
+  b.U32(static_cast<std::uint32_t>(metrics.size()));
+  for (const auto& [name, value] : metrics) {
+    b.Str(name);
+    b.F64(value);
+  }
+  b.Str(p.notes());
+  return security::Sha256Hex(b.bytes());
+}
+
+// "nan", "inf" or "-inf"
+std::string NonFiniteName(float x) {
+  if (std::isnan(x)) return "nan";
+  return x > 0 ? "inf" : "-inf";
+}
+
+// every weight is finite; names the first that is not
+void CheckFinite(const std::string& where,
+                 const google::protobuf::RepeatedPtrField<schema::Tensor>& tensors) {
+  for (const schema::Tensor& t : tensors) {
+    for (int i = 0; i < t.data_size(); ++i) {
+      if (!std::isfinite(t.data(i))) {
+        throw CheckpointError(where + "tensor '" + t.name() + "' has a non-finite value (" +
+                              NonFiniteName(t.data(i)) + ") at index " + std::to_string(i));
+      }
+    }
+  }
+}
+
+// the content hash is there and matches; every weight is finite
+void CheckContent(const fs::path& file, const schema::Checkpoint& c) {
+  const std::string where = file.string() + ": ";
+  CheckFinite(where + "policy ", c.policy());
+  CheckFinite(where + "value network ", c.value());
+  if (!c.has_content_sha256()) {
+    Fail(file,
+         "checkpoint has no content hash (written before checkpoints carried one); if you "
+         "trust the file, add it with `dcada checkpoint rehash " +
+             file.string() + "`, or write a new one with `dcada pretrain`");
+  }
+  const std::string found = ContentSha256(c);
+  if (found != c.content_sha256()) {
+    constexpr std::size_t kShown = 12;
+    Fail(file, "content hash does not match: expected " + c.content_sha256().substr(0, kShown) +
+                   "..., found " + found.substr(0, kShown) +
+                   "...; the file is corrupt or was changed after it was written");
+  }
+}
+
+// deterministic bytes: the same checkpoint always serialises the same way
+std::string Serialize(const fs::path& file, const schema::Checkpoint& c) {
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream stream(&bytes);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    if (!c.SerializeToCodedStream(&coded)) Fail(file, "cannot serialise checkpoint");
+  }
+  return bytes;
+}
+
+void WriteBytes(const fs::path& file, const std::string& bytes) {
+  try {
+    core::WriteFileAtomic(file, bytes);
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(std::string("cannot save checkpoint: ") + e.what());
+  }
+}
+
+// the file parsed and its format checked, its content not yet
+schema::Checkpoint ReadUncheckedProto(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) Fail(file, "cannot read checkpoint: " + Errno());
   std::ostringstream bytes;
@@ -91,6 +216,12 @@ schema::Checkpoint ReadProto(const fs::path& file) {
     Fail(file, "not a dcada checkpoint: format '" + c.format() + "', expected '" +
                    std::string(kCheckpointFormat) + "'");
   }
+  return c;
+}
+
+schema::Checkpoint ReadProto(const fs::path& file) {
+  schema::Checkpoint c = ReadUncheckedProto(file);
+  CheckContent(file, c);
   return c;
 }
 
@@ -138,20 +269,24 @@ void SaveCheckpoint(const fs::path& file, const nn::Policy& policy, const Checkp
   c.set_log_std_max(arch.log_std_max);
   for (const nn::NamedTensor& t : policy.Tensors()) TensorToProto(t, c.add_policy());
   for (const nn::NamedTensor& t : value) TensorToProto(t, c.add_value());
+  const std::string cannot = file.string() + ": cannot save: ";
+  CheckFinite(cannot + "policy ", c.policy());
+  CheckFinite(cannot + "value network ", c.value());
+  c.set_content_sha256(ContentSha256(c));
+  WriteBytes(file, Serialize(file, c));
+}
 
-  // deterministic bytes: the same checkpoint always serialises the same way
-  std::string bytes;
-  {
-    google::protobuf::io::StringOutputStream stream(&bytes);
-    google::protobuf::io::CodedOutputStream coded(&stream);
-    coded.SetSerializationDeterministic(true);
-    if (!c.SerializeToCodedStream(&coded)) Fail(file, "cannot serialise checkpoint");
+bool RehashCheckpoint(const fs::path& file) {
+  schema::Checkpoint c = ReadUncheckedProto(file);
+  if (c.has_content_sha256()) {
+    CheckContent(file, c);  // a hash that does not match stays an error
+    return false;
   }
-  try {
-    core::WriteFileAtomic(file, bytes);
-  } catch (const std::runtime_error& e) {
-    throw CheckpointError(std::string("cannot save checkpoint: ") + e.what());
-  }
+  CheckFinite(file.string() + ": policy ", c.policy());
+  CheckFinite(file.string() + ": value network ", c.value());
+  c.set_content_sha256(ContentSha256(c));
+  WriteBytes(file, Serialize(file, c));
+  return true;
 }
 
 LoadedCheckpoint LoadCheckpoint(const fs::path& file, sim::EnvKind expected_env) {

@@ -46,8 +46,9 @@ CheckpointMeta MakeMeta(sim::EnvKind env, std::string command, std::uint64_t see
 
 /// Writes policy, metadata and the optional value network as binary protobuf, atomically (a
 /// temporary file in the same directory, then a rename); creates missing parent directories.
-/// Throws CheckpointError if meta does not describe an environment's layout that matches the
-/// policy's obs_dim, or on an I/O error.
+/// Writes the content hash (docs/CONFIG.md §Checkpoints). Throws CheckpointError if meta does not
+/// describe an environment's layout that matches the policy's obs_dim, a weight is not finite,
+/// or on an I/O error.
 void SaveCheckpoint(const std::filesystem::path& file, const nn::Policy& policy,
                     const CheckpointMeta& meta, const std::vector<nn::NamedTensor>& value = {});
 
@@ -57,12 +58,23 @@ struct LoadedCheckpoint {
   std::vector<nn::NamedTensor> value;  ///< empty if none was saved
 };
 
-/// Reads a checkpoint and verifies its format, environment, layout text and hash and obs_dim
-/// against sim::ObsLayout::For(expected_env); throws CheckpointError on any mismatch or an
-/// unreadable or corrupt file.
+/// Reads a checkpoint and verifies its format, that every weight is finite, its content hash
+/// (SHA-256 of a canonical serialization of every other field, docs/CONFIG.md §Checkpoints),
+/// and its environment, layout text and hash and obs_dim against
+/// sim::ObsLayout::For(expected_env); throws CheckpointError on any mismatch, a missing content
+/// hash, or an unreadable or corrupt file, e.g.
+///   "<file>: content hash does not match: expected 3f5a0c1d9e2b..., found 77b0e41c5a90...; ..."
+///   "<file>: policy tensor 'l1.w' has a non-finite value (nan) at index 17".
 LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& file, sim::EnvKind expected_env);
 
-/// Only the metadata, without any environment check (to inspect a file).
+/// Only the metadata, without any environment check (to inspect a file); the content is checked
+/// as by LoadCheckpoint.
 CheckpointMeta ReadCheckpointMeta(const std::filesystem::path& file);
+
+/// Adds the content hash to a checkpoint written before checkpoints carried one, leaving every
+/// other field as it is (the rewritten file is what SaveCheckpoint would write). Returns false
+/// and changes nothing when the file already has a hash that matches; throws CheckpointError
+/// when its hash does not match, a weight is not finite, or it cannot be read or written.
+bool RehashCheckpoint(const std::filesystem::path& file);
 
 }  // namespace dcada::config

@@ -4,8 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <regex>
 #include <string>
 
 #include "tests/config/temp_dir.h"
@@ -153,6 +158,107 @@ TEST(ConfigCheckpoint, SaveRefusesMetadataOfAnotherEnvironment) {
       CheckpointError);
   EXPECT_FALSE(fs::exists(file));
   EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+// the file's bytes with weight `index` of the first policy tensor replaced by `bits`; the weight's
+// four bytes occur exactly once in the file
+std::string ReplaceWeight(const std::string& bytes, const nn::Policy& policy, std::size_t index,
+                          std::uint32_t bits) {
+  const float old = policy.Tensors().front().data.at(index);
+  std::string pattern(4, '\0');
+  std::memcpy(pattern.data(), &old, 4);
+  const std::size_t at = bytes.find(pattern);
+  EXPECT_NE(at, std::string::npos);
+  EXPECT_EQ(bytes.find(pattern, at + 1), std::string::npos) << "the weight's bytes are not unique";
+  std::string changed = bytes;
+  std::memcpy(changed.data() + at, &bits, 4);
+  return changed;
+}
+
+TEST(ConfigCheckpoint, OneFlippedBitFailsTheContentHash) {
+  const test::TempDir dir;
+  const fs::path good = dir.path() / "good.pb";
+  const nn::Policy policy = RandomPolicy(EnvKind::kMapping, 5);
+  SaveCheckpoint(good, policy, SampleMeta(EnvKind::kMapping));
+  const std::string bytes = ReadBytes(good);
+  const float weight = policy.Tensors().front().data.at(5);
+  const fs::path flipped = dir.Write(
+      "flipped.pb", ReplaceWeight(bytes, policy, 5, std::bit_cast<std::uint32_t>(weight) ^ 1U));
+
+  const std::string message = CheckpointErrorOf(flipped, EnvKind::kMapping);
+  const std::regex form(
+      "(.*): content hash does not match: expected ([0-9a-f]{12})\\.\\.\\., found "
+      "([0-9a-f]{12})\\.\\.\\.; the file is corrupt or was changed after it was written");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(message, m, form)) << message;
+  EXPECT_EQ(m[1].str(), flipped.string());
+  EXPECT_NE(m[2].str(), m[3].str());
+  EXPECT_NE(bytes.find(m[2].str()), std::string::npos);  // the hash the file carries
+  EXPECT_THROW(ReadCheckpointMeta(flipped), CheckpointError);
+  EXPECT_NO_THROW(LoadCheckpoint(good, EnvKind::kMapping));
+}
+
+TEST(ConfigCheckpoint, NonFiniteWeightsAreNamed) {
+  const test::TempDir dir;
+  const fs::path good = dir.path() / "good.pb";
+  const nn::Policy policy = RandomPolicy(EnvKind::kMapping, 6);
+  SaveCheckpoint(good, policy, SampleMeta(EnvKind::kMapping));
+  const std::string tensor = policy.Tensors().front().name;
+  const std::string bytes = ReadBytes(good);
+  const fs::path nan = dir.Write("nan.pb", ReplaceWeight(bytes, policy, 17, 0x7fc00000U));
+  EXPECT_EQ(
+      CheckpointErrorOf(nan, EnvKind::kMapping),
+      nan.string() + ": policy tensor '" + tensor + "' has a non-finite value (nan) at index 17");
+  const fs::path inf = dir.Write("inf.pb", ReplaceWeight(bytes, policy, 3, 0xff800000U));
+  EXPECT_EQ(
+      CheckpointErrorOf(inf, EnvKind::kMapping),
+      inf.string() + ": policy tensor '" + tensor + "' has a non-finite value (-inf) at index 3");
+
+  // nor can one be saved
+  const fs::path refused = dir.path() / "refused.pb";
+  const std::vector<nn::NamedTensor> value = {
+      {"v.w", {2}, {1.0F, std::numeric_limits<float>::infinity()}}};
+  try {
+    SaveCheckpoint(refused, policy, SampleMeta(EnvKind::kMapping), value);
+    ADD_FAILURE() << "saved a non-finite weight";
+  } catch (const CheckpointError& e) {
+    EXPECT_EQ(std::string(e.what()), refused.string() +
+                                         ": cannot save: value network tensor 'v.w' has a "
+                                         "non-finite value (inf) at index 1");
+  }
+  EXPECT_FALSE(fs::exists(refused));
+}
+
+TEST(ConfigCheckpoint, MissingContentHashIsAnErrorUntilRehashed) {
+  const test::TempDir dir;
+  const fs::path good = dir.path() / "good.pb";
+  const nn::Policy policy = RandomPolicy(EnvKind::kMapping, 4);
+  SaveCheckpoint(good, policy, SampleMeta(EnvKind::kMapping));
+  const std::string bytes = ReadBytes(good);
+  // deterministic serialization writes the hash (field 13, 64 characters) last
+  const std::size_t field = 2 + 64;
+  ASSERT_GT(bytes.size(), field);
+  ASSERT_EQ(bytes.substr(bytes.size() - field, 2), std::string("\x6a\x40"));
+  const fs::path old = dir.Write("old.pb", bytes.substr(0, bytes.size() - field));
+
+  EXPECT_EQ(CheckpointErrorOf(old, EnvKind::kMapping),
+            old.string() +
+                ": checkpoint has no content hash (written before checkpoints carried one); if "
+                "you trust the file, add it with `dcada checkpoint rehash " +
+                old.string() + "`, or write a new one with `dcada pretrain`");
+  EXPECT_TRUE(RehashCheckpoint(old));
+  EXPECT_EQ(ReadBytes(old), bytes);  // exactly what SaveCheckpoint wrote
+  EXPECT_TRUE(LoadCheckpoint(old, EnvKind::kMapping).policy == policy);
+  EXPECT_FALSE(RehashCheckpoint(old));
+  EXPECT_EQ(ReadBytes(old), bytes);
+
+  // a hash that does not match is not replaced
+  const float weight = policy.Tensors().front().data.at(9);
+  const std::string changed =
+      ReplaceWeight(bytes, policy, 9, std::bit_cast<std::uint32_t>(weight) ^ 0x100U);
+  const fs::path bad = dir.Write("bad.pb", changed);
+  EXPECT_THROW(RehashCheckpoint(bad), CheckpointError);
+  EXPECT_EQ(ReadBytes(bad), changed);
 }
 
 }  // namespace
