@@ -1,6 +1,7 @@
 #include "robot_agent/robot_agent.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -173,6 +174,16 @@ void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
       if (Find(obs.rollout_id[uk])->purpose == protocol::Purpose::kGradient) continue;
       policy_.Act(inputs_.data() + uk * static_cast<std::size_t>(dim), action.a.data() + 2 * uk);
     }
+  }
+  // a policy that outputs NaN or an infinity must fail the run, not be dropped downstream
+  for (int k = 0; k < 2 * obs.rows; ++k) {
+    const float value = action.a[static_cast<std::size_t>(k)];
+    if (std::isfinite(value)) continue;
+    throw std::runtime_error(
+        "robot " + std::to_string(config_.robot) + ": the policy gave a non-finite action (" +
+        (std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf")) + ") for rollout " +
+        std::to_string(action.rollout_id[static_cast<std::size_t>(k / 2)]) + " at simulator step " +
+        std::to_string(obs.step));
   }
   stats_.actions_sent += static_cast<std::uint64_t>(obs.rows);
   // a later step than expected: the observations between were lost (a best-effort world

@@ -59,6 +59,8 @@ class RobotAgent {
   /// of the policy; shared and obs_norm do not; normalize_obs normalises first.
   RobotAgent(const RobotConfig& config, const nn::Policy& policy);
 
+  /// Answers with an Action; throws std::runtime_error naming the robot, the rollout and the
+  /// step when the policy gives a NaN or infinite action (the run must fail).
   void Handle(const protocol::Observation& obs, protocol::Outbox* out);
   void Handle(const protocol::RolloutAnnounce& msg, protocol::Outbox* out);
   void Handle(const protocol::RolloutReturn& msg, protocol::Outbox* out);

@@ -134,6 +134,8 @@ class SimNode : internal::NodeBase {
     ++counters_.actions;
     sim_.Handle(m, &out_);
     Flush();
+    // a policy that output NaN or an infinity fails the run at once, naming the robot
+    if (error_.empty() && sim_.first_non_finite()) Fail(sim_.first_non_finite()->Describe());
   }
 
   // writes what the machine sent; a new step's observations start its clock

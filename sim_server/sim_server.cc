@@ -7,6 +7,12 @@
 
 namespace dcada::simserver {
 
+std::string NonFiniteAction::Describe() const {
+  const char* name = std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+  return "robot " + std::to_string(robot) + " sent a non-finite action (" + name + ") at step " +
+         std::to_string(step) + " of rollout " + std::to_string(rollout);
+}
+
 static_assert(protocol::kNumRobots == sim::kNumRobots);
 static_assert(sim::kActionDim == 2);
 
@@ -123,8 +129,14 @@ void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
     return;
   }
   for (int k = 0; k < 2 * action.rows; ++k) {
-    if (!std::isfinite(action.a[static_cast<std::size_t>(k)])) {
+    const float value = action.a[static_cast<std::size_t>(k)];
+    if (!std::isfinite(value)) {
       ++stats_.dropped_malformed;
+      if (!first_non_finite_) {
+        const Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k / 2)])];
+        first_non_finite_ =
+            NonFiniteAction{action.robot, slot.state.t, slot.start.rollout_id, value};
+      }
       return;
     }
   }

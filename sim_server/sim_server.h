@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,19 @@ struct SimServerStats {
   std::uint64_t fallback_actions =
       0;  ///< missing actions (robot x world) replaced by StepWithFallback
   std::uint64_t dropped() const;
+};
+
+/// The first non-finite action value received for a live world: a policy that output NaN or
+/// an infinity. The machine drops the action (counted as malformed); the transport edge fails
+/// the run with Describe().
+struct NonFiniteAction {
+  int robot = 0;
+  int step = 0;               ///< the world's own step (0: its first)
+  std::uint32_t rollout = 0;  ///< the rollout id of that world
+  float value = 0.0F;         ///< the value itself (nan, inf or -inf)
+  /// "robot 2 sent a non-finite action (nan) at step 7 of rollout 12"
+  std::string Describe() const;
+  bool operator==(const NonFiniteAction&) const = default;
 };
 
 /// The simulator server as a message-driven state machine (no I/O, no clock, no threads).
@@ -68,6 +82,9 @@ class SimServer {
   /// Whether worlds are running (waiting for actions).
   bool active() const { return !live_.empty(); }
   const SimServerStats& stats() const { return stats_; }
+  /// The first action with a NaN or infinite value for the current step's live worlds, if any
+  /// arrived (kept for the server's life).
+  const std::optional<NonFiniteAction>& first_non_finite() const { return first_non_finite_; }
 
  private:
   /// One rollout of the batch: its start, its world and its running sums.
@@ -88,6 +105,7 @@ class SimServer {
 
   sim::World world_;
   SimServerStats stats_;
+  std::optional<NonFiniteAction> first_non_finite_;
   std::vector<Slot> slots_;   // kMaxBatch, reused
   std::vector<int> free_;     // slots not in use
   std::vector<int> live_;     // slots of the running worlds, in rollout order

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -181,6 +182,35 @@ TEST(RobotAgentTest, ActsOnlyOnItsOwnObservation) {
   EXPECT_EQ(a.robot, 2);
   EXPECT_EQ(a.step, 0);
   EXPECT_EQ(a.a, Expected(nullptr, Obs(0, 0, 2)));
+}
+
+TEST(RobotAgentTest, ANonFiniteActionFailsNamingTheRobot) {
+  // a policy whose action heads' biases are NaN (a broken checkpoint would be refused at load;
+  // this is the last line of defence)
+  const nn::Policy good = MakePolicy();
+  std::vector<nn::NamedTensor> tensors = good.Tensors();
+  for (nn::NamedTensor& t : tensors) {
+    if (t.shape == std::vector<int>{2}) t.data[1] = std::numeric_limits<float>::quiet_NaN();
+  }
+  RobotConfig c;
+  c.robot = 3;
+  c.run_seed = kSeed;
+  c.method = config::LoadMethod("shared");
+  RobotAgent agent(c, nn::Policy::FromTensors(good.arch(), tensors));
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(4, Purpose::kNominal), &out);
+  out.clear();
+  try {
+    agent.Handle(Obs(4, 6, 3), &out);
+    ADD_FAILURE() << "a NaN action was sent";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "robot 3: the policy gave a non-finite action (nan) for rollout 4 at simulator "
+              "step 6");
+  }
+  EXPECT_EQ(agent.stats().actions_sent, 0U);
 }
 
 TEST(RobotAgentTest, DcAdaAtZeroPhiActsExactlyAsTheSharedPolicy) {

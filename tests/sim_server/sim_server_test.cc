@@ -231,6 +231,32 @@ TEST(SimServerTest, CountsAndDropsUnexpectedMessages) {
   EXPECT_EQ(sim.stats().dropped_wrong_rollout, 3U);
 }
 
+TEST(SimServerTest, RecordsTheFirstNonFiniteActionWithRobotStepAndRollout) {
+  const auto e = Exp("mapping");
+  SimServer sim = MakeServer(e);
+  Outbox out;
+  sim.Handle(Start(7, 42, 30), &out);
+  for (int step = 0; step < 3; ++step) {
+    Outbox next;
+    for (int r = 0; r < 4; ++r) sim.Handle(Scripted(7, step, r), &next);
+  }
+  EXPECT_FALSE(sim.first_non_finite().has_value());
+  Outbox junk;
+  sim.Handle(Act(7, 3, 2, 0.5F, std::numeric_limits<float>::infinity()), &junk);
+  sim.Handle(Act(7, 3, 1, std::numeric_limits<float>::quiet_NaN()), &junk);  // not the first
+  EXPECT_TRUE(junk.empty());
+  EXPECT_EQ(sim.stats().dropped_malformed, 2U);
+  ASSERT_TRUE(sim.first_non_finite().has_value());
+  const NonFiniteAction& f = *sim.first_non_finite();
+  EXPECT_EQ(f, (NonFiniteAction{2, 3, 7, std::numeric_limits<float>::infinity()}));
+  EXPECT_EQ(f.Describe(), "robot 2 sent a non-finite action (inf) at step 3 of rollout 7");
+  NonFiniteAction nan = f;
+  nan.value = -std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(nan.Describe(), "robot 2 sent a non-finite action (nan) at step 3 of rollout 7");
+  nan.value = -std::numeric_limits<float>::infinity();
+  EXPECT_EQ(nan.Describe(), "robot 2 sent a non-finite action (-inf) at step 3 of rollout 7");
+}
+
 TEST(SimServerTest, ANewGroupJoinsTheLiveWorldsAtTheNextStep) {
   SimServer sim = MakeServer(Exp("mapping"));
   Outbox out;
