@@ -35,8 +35,10 @@ struct RunOptions {
   std::string checkpoint;               ///< overrides the experiment's checkpoint
   std::optional<int> max_batch;         ///< overrides the experiment's max_batch
   std::string out;                      ///< result directory
-  double progress_seconds = 10.0;       ///< seconds between progress lines on stderr (0: none)
-  std::string command_line;             ///< recorded in metadata.json
+  /// remove an earlier run's results from `out` first (else such a directory is refused)
+  bool overwrite = false;
+  double progress_seconds = 10.0;  ///< seconds between progress lines on stderr (0: none)
+  std::string command_line;        ///< recorded in metadata.json
   /// the experiment overrides of these flags (those left empty keep the config's values)
   config::Overrides ToOverrides() const;
 };

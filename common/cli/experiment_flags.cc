@@ -60,6 +60,14 @@ void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag)
                  "results do not depend on it");
 }
 
+void AddOverwriteFlag(CLI::App& cmd, RunOptions* run) {
+  cmd.add_flag("--overwrite", run->overwrite,
+               "remove the results of an earlier run from --out first (summary.json, "
+               "episodes.jsonl, metadata.json, processes.json, experiment.pbtxt, proc/, logs/, "
+               "capture.pcap, wire.json, wire.md, security/); without it such a directory is "
+               "refused");
+}
+
 std::optional<std::filesystem::path> ExperimentFlags::ConfigPath() const {
   if (config_file.empty()) return std::nullopt;
   return std::filesystem::path(config_file);

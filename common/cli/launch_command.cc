@@ -19,6 +19,7 @@
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/launch/domain.h"
+#include "common/launch/run_dir.h"
 #include "common/launch/stop_signals.h"
 #include "common/launch/supervise.h"
 #include "common/launch/supervisor.h"
@@ -79,12 +80,8 @@ std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::p
   return specs;
 }
 
-// the results of an earlier run in the same directory must not pass for this run's
-void RemoveStaleResults(const fs::path& run) {
-  for (const char* name : {"summary.json", "episodes.jsonl", "metadata.json", "processes.json"}) {
-    fs::remove(run / name);
-  }
-  fs::remove_all(run / "proc");
+// (an earlier run's results were refused or removed by the RunDirClaim)
+void MakeRunSubdirs(const fs::path& run) {
   fs::create_directories(run / "logs");
   fs::create_directories(run / "proc");
 }
@@ -152,16 +149,26 @@ void LogProcessTable(const launch::Supervisor& sup) {
 int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
   constexpr int kParticipants = 2 + kRobots;
   if (opts.domain) {
-    std::optional<launch::DomainLock> held =
-        launch::DomainLock::TryAcquire(launch::DefaultLockDir(), *opts.domain);
-    if (!held || !launch::DomainPortsFree(*opts.domain, kParticipants)) {
-      spdlog::warn(
-          "launch: DDS domain {} is in use (its ports, or another dcada launch); the "
-          "runs may meet",
-          *opts.domain);
+    // a given id in use is an error: the runs would meet (and fail on each other's writers)
+    const int d = *opts.domain;
+    const fs::path dir = launch::DefaultLockDir();
+    std::optional<launch::DomainLock> held = launch::DomainLock::TryAcquire(dir, d);
+    if (!held) {
+      const std::optional<long> pid = launch::DomainLock::HolderPid(dir, d);
+      throw std::invalid_argument(
+          "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+          " is in use by another dcada launch (" +
+          (pid ? "pid " + std::to_string(*pid) : std::string("pid unknown")) + ", holding " +
+          launch::DomainLockFile(dir, d).string() + "); omit --domain to have a free one chosen");
     }
-    if (held) *lock = std::move(*held);
-    return *opts.domain;
+    if (!launch::DomainPortsFree(d, kParticipants)) {
+      throw std::invalid_argument("--domain " + std::to_string(d) + ": DDS domain " +
+                                  std::to_string(d) +
+                                  " is in use (its RTPS ports are bound by another process on "
+                                  "this machine); omit --domain to have a free one chosen");
+    }
+    *lock = std::move(*held);
+    return d;
   }
   launch::DomainChoice choice = launch::ChooseDomain();
   spdlog::info("launch: DDS domain {} chosen (its ports are free here; {} ids skipped)",
@@ -190,6 +197,7 @@ Subcommand RegisterLaunch(CLI::App& app) {
       "Cyclone DDS; writes the same results as run plus processes.json");
   AddRunFlags(*cmd, &opts->run);
   cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/)")->required();
+  AddOverwriteFlag(*cmd, &opts->run);
   const auto join = [](const std::vector<std::string>& names) {
     std::string text;
     for (const std::string& n : names) text.append(text.empty() ? "" : ", ").append(n);
@@ -256,6 +264,9 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   const fs::path run = opts.run.out;
   launch::DomainLock domain_lock;
   const int domain = ChooseDomainId(opts, &domain_lock);
+  // the run directory is this run's until it ends: refused when it holds an earlier run's
+  // results (unless --overwrite) or another run holds it
+  const launch::RunDirClaim claim(run, opts.run.overwrite);
   // DDS Security: a fresh PKI for this run (or the user's, checked) before anything starts
   const fs::path security_dir = PrepareSecurity(opts.security, opts.security_dir, run, domain);
   if (!security_dir.empty()) {
@@ -269,15 +280,12 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   // the capture starts before anything else: a missing permission fails here, clearly
   std::unique_ptr<wire::LiveCapture> capture;
   if (opts.capture) {
-    fs::create_directories(run);
     capture =
         std::make_unique<wire::LiveCapture>("lo", wire::DomainFilter(domain), run / "capture.pcap");
-    fs::remove(run / "wire.json");
-    fs::remove(run / "wire.md");
     spdlog::info("launch: capturing '{}' on lo into {}", wire::DomainFilter(domain),
                  (run / "capture.pcap").string());
   }
-  RemoveStaleResults(run);
+  MakeRunSubdirs(run);
   core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
   spdlog::info(
       "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "

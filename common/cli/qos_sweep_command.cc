@@ -167,6 +167,7 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
     } else {
       LaunchOptions launch = base;
       launch.run.out = run_dir.string();
+      launch.run.overwrite = true;  // a failed or changed variant's earlier attempt
       launch.transport = exp.transport.profile;
       launch.world_qos = exp.transport.world.name;
       launch.team_qos = exp.transport.team.name;

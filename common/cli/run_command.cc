@@ -11,6 +11,7 @@
 #include "common/cli/commands.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
+#include "common/launch/run_dir.h"
 #include "common/results/results.h"
 #include "common/runtime/run_experiment.h"
 #include "common/sim/params.h"
@@ -23,6 +24,8 @@ int RunRun(const RunOptions& opts, std::ostream& out) {
       config::LoadExperiment(opts.experiment.ConfigPath(), opts.ToOverrides());
   const PolicySource source =
       ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.checkpoint.empty());
+  // held until the results are written: a second run into the same directory fails at once
+  const launch::RunDirClaim claim(opts.out, opts.overwrite);
   spdlog::info("run: {} {} {} {} ({}) seed {} budget {} with {} -> {}", sim::EnvName(exp.env.kind),
                exp.level, config::MethodName(exp.method.kind), exp.method.ablation, exp.stress.name,
                exp.seed, exp.budget, source.description, opts.out);
@@ -59,6 +62,7 @@ Subcommand RegisterRun(CLI::App& app) {
       "metadata.json");
   AddRunFlags(*cmd, opts.get());
   cmd->add_option("--out", opts->out, "result directory")->required();
+  AddOverwriteFlag(*cmd, opts.get());
   cmd->add_option("--progress-seconds", opts->progress_seconds,
                   "seconds between progress lines on stderr (0: none)")
       ->capture_default_str();

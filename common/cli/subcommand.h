@@ -58,4 +58,7 @@ void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
 /// command adds its own --out and the flags only it has.
 void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag = "--config");
 
+/// --overwrite of `run` and `launch`: an earlier run's results in --out are removed first.
+void AddOverwriteFlag(CLI::App& cmd, RunOptions* run);
+
 }  // namespace dcada::cli

@@ -1,9 +1,7 @@
 #include "common/launch/domain.h"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
-#include <sys/file.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -51,19 +49,8 @@ bool DomainPortsFree(int domain, int participants) {
   return true;
 }
 
-DomainLock::~DomainLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
-}
-
-DomainLock::DomainLock(DomainLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
-
-DomainLock& DomainLock::operator=(DomainLock&& other) noexcept {
-  if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = other.fd_;
-    other.fd_ = -1;
-  }
-  return *this;
+std::filesystem::path DomainLockFile(const std::filesystem::path& dir, int domain) {
+  return dir / ("domain-" + std::to_string(domain) + ".lock");
 }
 
 std::optional<DomainLock> DomainLock::TryAcquire(const std::filesystem::path& dir, int domain) {
@@ -74,15 +61,13 @@ std::optional<DomainLock> DomainLock::TryAcquire(const std::filesystem::path& di
     std::filesystem::permissions(
         dir, std::filesystem::perms::all | std::filesystem::perms::sticky_bit, ec);
   }
-  const std::filesystem::path file = dir / ("domain-" + std::to_string(domain) + ".lock");
-  int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0) fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);  // another user's file
-  if (fd < 0) return DomainLock();                              // no lock directory
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd);
-    return std::nullopt;
-  }
-  return DomainLock(fd);
+  std::optional<FileLock> lock = FileLock::TryAcquire(DomainLockFile(dir, domain));
+  if (!lock) return std::nullopt;
+  return DomainLock(std::move(*lock));
+}
+
+std::optional<long> DomainLock::HolderPid(const std::filesystem::path& dir, int domain) {
+  return FileLock::HolderPid(DomainLockFile(dir, domain));
 }
 
 std::filesystem::path DefaultLockDir() {

@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
+
+#include "common/launch/file_lock.h"
 
 namespace dcada::launch {
 
@@ -18,27 +21,28 @@ int UserUnicastPort(int domain, int index);
 /// binding a UDP socket to each and closing it again).
 bool DomainPortsFree(int domain, int participants);
 
-/// An exclusive advisory lock (flock) on a file named after a domain id in a directory shared
-/// by all dcada launchers of this machine; held until destruction. Closes the gap between
-/// choosing an id and the processes binding its ports, when two launchers start together.
+/// An exclusive advisory lock (a FileLock, with the holder's pid) on a file named after a
+/// domain id in a directory shared by all dcada launchers of this machine; held until
+/// destruction. Closes the gap between choosing an id and the processes binding its ports, when
+/// two launchers start together.
 class DomainLock {
  public:
   DomainLock() = default;
-  ~DomainLock();
-  DomainLock(DomainLock&& other) noexcept;
-  DomainLock& operator=(DomainLock&& other) noexcept;
-  DomainLock(const DomainLock&) = delete;
-  DomainLock& operator=(const DomainLock&) = delete;
 
   /// The lock on `domain`, or nullopt when another process holds it. When the directory
   /// cannot be used at all the returned lock holds nothing (held() is false).
   static std::optional<DomainLock> TryAcquire(const std::filesystem::path& dir, int domain);
-  bool held() const { return fd_ >= 0; }
+  /// The pid of the process holding the lock on `domain` in `dir`, when it wrote one.
+  static std::optional<long> HolderPid(const std::filesystem::path& dir, int domain);
+  bool held() const { return lock_.held(); }
 
  private:
-  explicit DomainLock(int fd) : fd_(fd) {}
-  int fd_ = -1;
+  explicit DomainLock(FileLock lock) : lock_(std::move(lock)) {}
+  FileLock lock_;
 };
+
+/// The lock file of `domain` in the lock directory `dir`: dir/domain-D.lock.
+std::filesystem::path DomainLockFile(const std::filesystem::path& dir, int domain);
 
 /// Where the domain locks live by default: <temp dir>/dcada-domains.
 std::filesystem::path DefaultLockDir();

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -214,6 +215,34 @@ TEST(CliTest, EveryCommandLineErrorExitsTwoAndNoValueWrapsAround) {
   EXPECT_EQ(Dcada("no-such-command").status, 2);
   EXPECT_EQ(Dcada("run --max-batch 17 --out /nonexistent/x").status, 2);
   EXPECT_EQ(Dcada("--help").status, 0);
+}
+
+// a run directory with an earlier run's results is refused, and --overwrite removes them
+TEST(CliTest, RunRefusesAnEarlierRunsDirectoryUnlessOverwritten) {
+  const std::filesystem::path dir = TempPath("reuse");
+  std::filesystem::remove_all(dir);
+  const std::string args = "run --env mapping --budget 200 --method shared --out " + dir.string();
+  ASSERT_EQ(Dcada(args).status, 0);
+  std::ofstream(dir / "wire.json") << "{}";
+  const auto summary = [&] {
+    std::ifstream in(dir / "summary.json");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string first = summary();
+  const Result again = Dcada(args);
+  EXPECT_EQ(again.status, 2) << again.out;
+  EXPECT_NE(again.out.find("dcada: error: --out " + dir.string() +
+                           ": holds the results of an earlier run (summary.json, episodes.jsonl, "
+                           "metadata.json, wire.json); pass --overwrite to remove them and run "
+                           "again there, or choose another --out"),
+            std::string::npos)
+      << again.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "wire.json"));
+  const Result over = Dcada(args + " --overwrite");
+  EXPECT_EQ(over.status, 0) << over.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "wire.json"));
+  EXPECT_EQ(summary().substr(0, 40), first.substr(0, 40));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

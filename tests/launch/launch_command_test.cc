@@ -2,15 +2,21 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "common/config/experiment.h"
+#include "common/launch/domain.h"
 #include "common/launch/supervisor.h"
 #include "tests/config/temp_dir.h"
 #include "tests/launch/child_test_util.h"
@@ -133,7 +139,7 @@ TEST_F(LaunchCommandTest, SuccessWritesTheRunDirectory) {
       "--env",       "warehouse", "--level", "H1",          "--method",
       "dcada",       "--seed",    "5",       "--budget",    "1000",
       "--transport", "lossy_5",   "--qos",   "sensor_data", "--action-timeout-ms",
-      "20",          "--domain",  "217"};
+      "20",          "--domain",  "217",     "--overwrite"};
   const Result r = Launch(flags);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(SummaryLine(r.output), nlohmann::json::parse(R"({"env":"mapping","steps_used":42})"));
@@ -142,8 +148,8 @@ TEST_F(LaunchCommandTest, SuccessWritesTheRunDirectory) {
   // the contract: each process's arguments
   const std::string run = fs::absolute(run_).string();
   // (DDS Security by default: a fresh PKI of the run's)
-  const std::string common = "--config " + run + "/experiment.pbtxt --domain 217 --run-dir " +
-                             run + " --security-dir " + run + "/security";
+  const std::string common = "--config " + run + "/experiment.pbtxt --domain 217 --run-dir " + run +
+                             " --security-dir " + run + "/security";
   EXPECT_EQ(ReadFile(run_ / "args.sim_server"), common + "\n");
   EXPECT_EQ(ReadFile(run_ / "args.robot2"), common + " --robot 2\n");
   EXPECT_EQ(ReadFile(run_ / "args.coordinator"), common + "\n");
@@ -265,6 +271,104 @@ TEST_F(LaunchCommandTest, ErrorsBeforeAnythingStarts) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("dcada_coordinator: not found"), std::string::npos) << r.output;
   EXPECT_TRUE(StandInPids().empty());
+}
+
+void WriteText(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+// every file under dir (relative path -> content)
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    files[fs::relative(e.path(), dir).string()] = e.is_regular_file() ? ReadFile(e.path()) : "/";
+  }
+  return files;
+}
+
+TEST_F(LaunchCommandTest, AnEarlierRunIsRefusedUnlessOverwritten) {
+  WriteSuccessfulStandIns();
+  fs::create_directories(run_ / "logs");
+  WriteText(run_ / "wire.json", "{}");
+  WriteText(run_ / "capture.pcap", "old capture");
+  WriteText(run_ / "logs" / "robot0.log", "old log");
+  WriteText(run_ / "notes.txt", "the user's own file");
+  const auto before = Snapshot(run_);
+  Result r = Launch({});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dcada: error: --out " + run_.string() +
+                          ": holds the results of an earlier run (logs/, capture.pcap, "
+                          "wire.json); pass --overwrite to remove them and run again there, or "
+                          "choose another --out\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(Snapshot(run_), before);  // nothing written or removed
+  EXPECT_TRUE(StandInPids().empty());
+
+  r = Launch({"--overwrite"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(run_ / "wire.json"));
+  EXPECT_FALSE(fs::exists(run_ / "capture.pcap"));
+  EXPECT_EQ(ReadFile(run_ / "logs" / "robot0.log"), "");  // this run's (empty) log
+  EXPECT_EQ(ReadFile(run_ / "notes.txt"), "the user's own file");
+  EXPECT_EQ(Processes()["outcome"], "success");
+}
+
+TEST_F(LaunchCommandTest, ASecondLaunchIntoTheSameDirectoryFailsAtOnce) {
+  // the first run's coordinator waits for a file of the test's before it finishes
+  const fs::path go = tmp_.path() / "go";
+  const std::string ok = std::string(kCounters) + "exit 0";
+  WriteStandIns(ok, ok,
+                "while [ ! -e '" + go.string() + "' ]; do sleep 0.02; done\n" + kSummary +
+                    kCounters + "exit 0");
+  const std::size_t first = Spawn(Args({}));
+  ASSERT_TRUE(test::WaitForFile(run_ / "pid.coordinator", 30s));
+  const pid_t holder = launcher_.result(first).pid;
+
+  Supervisor second_sup;
+  const std::size_t second =
+      second_sup.Start({"second", Args({"--overwrite"}), tmp_.path() / "second.log"});
+  while (second_sup.result(second).running()) {
+    second_sup.Poll();
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(second_sup.result(second).exit_code, 2);
+  const std::string out = ReadFile(tmp_.path() / "second.log");
+  EXPECT_NE(out.find("dcada: error: --out " + run_.string() +
+                     ": the run directory is in use by process " + std::to_string(holder) +
+                     " (it holds " + (run_ / ".lock").string() +
+                     "); wait for that run to end or choose another --out\n"),
+            std::string::npos)
+      << out;
+
+  // the first run is unaffected: its logs are still there and it finishes
+  EXPECT_TRUE(fs::exists(run_ / "logs" / "coordinator.log"));
+  WriteText(go, "");
+  const Result r = Wait(first);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(Processes()["outcome"], "success");
+  ExpectNothingLeft();
+}
+
+TEST_F(LaunchCommandTest, AGivenDomainInUseIsAnError) {
+  WriteSuccessfulStandIns();
+  constexpr int kDomain = 219;
+  std::optional<DomainLock> lock = DomainLock::TryAcquire(DefaultLockDir(), kDomain);
+  ASSERT_TRUE(lock.has_value() && lock->held()) << "domain " << kDomain << " is locked elsewhere";
+  const Result r = Launch({"--domain", std::to_string(kDomain)});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dcada: error: --domain 219: DDS domain 219 is in use by another dcada "
+                          "launch (pid " +
+                          std::to_string(::getpid()) + ", holding " +
+                          DomainLockFile(DefaultLockDir(), kDomain).string() +
+                          "); omit --domain to have a free one chosen\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(StandInPids().empty());
+  EXPECT_FALSE(fs::exists(run_));
+  lock.reset();
+  const Result ok = Launch({"--domain", std::to_string(kDomain)});
+  EXPECT_EQ(ok.status, 0) << ok.output;
 }
 
 TEST(LaunchScriptTest, FindsTheBuildOrSaysItIsNotBuilt) {
