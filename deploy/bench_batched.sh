@@ -24,9 +24,9 @@ for m in "${methods[@]}"; do
   for b in 1 16; do
     flags=(--env mapping --level H3 --method "$m" --seed 0 --budget "$budget" --max-batch "$b"
       --log-level warn)
-    "$bin/dcada" run "${flags[@]}" --out "$out/$m/run-$b" > /dev/null
+    "$bin/dcada" run "${flags[@]}" --out "$out/$m/run-$b" --overwrite > /dev/null
     "$bin/dcada" launch "${flags[@]}" "${capture[@]}" --security "${DCADA_BENCH_SECURITY:-off}" \
-      --out "$out/$m/launch-$b" > /dev/null
+      --out "$out/$m/launch-$b" --overwrite > /dev/null
     # the capture is large; keep only its analysis
     rm -f "$out/$m/launch-$b/capture.pcap"
   done

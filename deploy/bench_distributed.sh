@@ -13,9 +13,9 @@ shift || true
 out=$(mktemp -d "${TMPDIR:-/tmp}/dcada-bench-XXXXXX")
 trap 'rm -rf "$out"' EXIT
 flags=(--env mapping --level H3 --method dcada --seed 0 --budget "$budget" "$@")
-"$bin/dcada" run "${flags[@]}" --out "$out/inprocess" --log-level warn > /dev/null
+"$bin/dcada" run "${flags[@]}" --out "$out/inprocess" --overwrite --log-level warn > /dev/null
 "$bin/dcada" launch "${flags[@]}" --security "${DCADA_BENCH_SECURITY:-off}" \
-  --out "$out/distributed" --log-level warn > /dev/null
+  --out "$out/distributed" --overwrite --log-level warn > /dev/null
 if cmp -s "$out/inprocess/episodes.jsonl" "$out/distributed/episodes.jsonl"; then
   same=yes
 else

@@ -12,7 +12,7 @@ budget="${DCADA_QUICKSTART_BUDGET:-150000}"
 for method in dcada shared; do
   echo "== distributed run: mapping H3 $method, budget $budget -> $out/$method" >&2
   "$here/deploy/dcada-launch" --env mapping --level H3 --method "$method" --budget "$budget" \
-    --out "$out/$method" "$@" > /dev/null
+    --out "$out/$method" --overwrite "$@" > /dev/null
 done
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys, pathlib

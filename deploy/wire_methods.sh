@@ -19,7 +19,7 @@ for m in dcada shared obs_norm random_perturb local_ft; do
   [ -f "$out/$m/wire.json" ] && continue
   echo "wire_methods: $m (budget $budget)" >&2
   "$bin/dcada" launch --capture --env mapping --level H3 --seed 0 --method "$m" \
-    --security "${DCADA_WIRE_SECURITY:-off}" --budget "$budget" --out "$out/$m" --log-level warn \
+    --security "${DCADA_WIRE_SECURITY:-off}" --budget "$budget" --out "$out/$m" --overwrite --log-level warn \
     "$@" > /dev/null
   rm -f "$out/$m/capture.pcap"
 done
