@@ -1,4 +1,4 @@
-add_library(dcada_cli experiment_flags.cc describe_command.cc rollout_command.cc
+add_library(dcada_cli experiment_flags.cc flag_checks.cc describe_command.cc rollout_command.cc
                       pretrain_command.cc policy_source.cc run_command.cc
                       sweep_command.cc report_command.cc launch_command.cc
                       wire_command.cc qos_sweep_command.cc security_command.cc checkpoint_command.cc

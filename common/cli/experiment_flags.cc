@@ -1,33 +1,14 @@
 // the flags shared by the commands that build an experiment, registered once
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <cstdint>
 #include <string>
-#include <system_error>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/subcommand.h"
+#include "common/protocol/messages.h"
 
 namespace dcada::cli {
-namespace {
-
-// an unsigned 64-bit value written out in full: CLI11 alone would take -1 or 2^64 and wrap or
-// saturate them to 18446744073709551615
-CLI::Validator WholeNumber() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::uint64_t value = 0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-        if (text.empty() || ec != std::errc() || ptr != end) {
-          return "'" + text + "' is not a whole number in [0, 18446744073709551615]";
-        }
-        return {};
-      },
-      "UINT64");
-}
-
-}  // namespace
 
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
                         const std::string& config_flag) {
@@ -39,8 +20,9 @@ void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
   cmd.add_option("--stress", flags->stress,
                  "observation stress: clean, noise, dropout, delay or combined");
   if (with_seed) {
+    // (CLI11 alone would take -1 or 2^64 and wrap or saturate them to 18446744073709551615)
     cmd.add_option("--seed", flags->seed, "run seed (episode seeds derive from it)")
-        ->check(WholeNumber());
+        ->check(WholeNumberOf<std::uint64_t>());
   }
 }
 
@@ -51,13 +33,14 @@ void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag)
   cmd.add_option("--ablation", run->ablation,
                  "dcada ablation: no_crn, m1, m4, always_best, short_tc or long_tc");
   cmd.add_option("--budget", run->budget, "joint environment steps of the run")
-      ->check(WholeNumber());
+      ->check(WholeNumberIn(1, config::kMaxBudget));
   cmd.add_option("--checkpoint", run->checkpoint,
                  "policy checkpoint that every robot loads (default: the shipped checkpoint of "
                  "the environment, or the policy initialised from --seed when there is none)");
   cmd.add_option("--max-batch", run->max_batch,
                  "the most independent rollouts stepped side by side, 1..16 (1: one at a time); "
-                 "results do not depend on it");
+                 "results do not depend on it")
+      ->check(WholeNumberIn(1, protocol::kMaxBatch));
 }
 
 void AddOverwriteFlag(CLI::App& cmd, RunOptions* run) {

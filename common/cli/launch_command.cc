@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
@@ -211,15 +212,15 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->add_option("--logger-qos", opts->logger_qos, "QoS profile of the logger channel");
   cmd->add_option("--action-timeout-ms", opts->action_timeout_ms,
                   "how long the simulator waits for a step's actions (0: for ever)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
-      ->check(CLI::Range(0, launch::kMaxDomainId));
+      ->check(WholeNumberIn(0, launch::kMaxDomainId));
   cmd->add_option("--bin-dir", opts->bin_dir,
                   "directory of dcada_sim_server, dcada_robot_agent and dcada_coordinator "
                   "(default: this executable's directory)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--timeout", opts->timeout_s, "stop the run after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_flag("--capture", opts->capture,
                 "record the run's DDS traffic on lo into DIR/capture.pcap (needs root or "
                 "CAP_NET_RAW) and write DIR/wire.json and DIR/wire.md at the end (dcada wire)");
@@ -234,7 +235,7 @@ Subcommand RegisterLaunch(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--omit-robot", opts->omit_robot,
                   "test hook: do not start robot I (a robot that never appears)")
-      ->check(CLI::Range(0, kRobots - 1));
+      ->check(WholeNumberIn(0, kRobots - 1));
   cmd->footer(
       "Exit status 0 when every process exited with status 0 and summary.json was written; 1 "
       "when a process failed (all are stopped; the message names it); 128 + the signal on "

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "common/cli/flag_checks.h"
 #include "common/cli/plot_script.h"
 #include "common/cli/subcommand.h"
 #include "common/config/checkpoint.h"
@@ -186,40 +187,46 @@ Subcommand RegisterPretrain(CLI::App& app) {
   cmd->add_option("--env", opts->env, "warehouse, search_rescue or mapping")->required();
   cmd->add_option("--out", opts->out, "checkpoint file to write")->required();
   cmd->add_option("--steps", opts->steps, "joint environment steps")
-      ->check(CLI::PositiveNumber)
+      ->check(WholeNumberOf<std::int64_t>(1))
       ->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "training seed")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "training seed")
+      ->check(WholeNumberOf<std::uint64_t>())
+      ->capture_default_str();
   cmd->add_option("--level", opts->level, "sensor level to train under")->capture_default_str();
   cmd->add_option("--curve", opts->curve, "training-curve CSV (default: <out>.curve.csv)");
   cmd->add_option("--envs", opts->num_envs, "parallel episodes")
-      ->check(CLI::Range(1, 1024))
+      ->check(WholeNumberIn(1, 1024))
       ->capture_default_str();
   cmd->add_option("--n-steps", opts->n_steps, "steps per env between updates")
-      ->check(CLI::Range(1, 10000))
+      ->check(WholeNumberIn(1, 10000))
       ->capture_default_str();
   cmd->add_option("--lr", opts->learning_rate, "policy learning rate (Adam)")
-      ->check(CLI::PositiveNumber)
+      ->check(Positive())
       ->capture_default_str();
   cmd->add_option("--entropy-coef", opts->entropy_coef, "entropy regularisation")
-      ->check(CLI::NonNegativeNumber)
+      ->check(NonNegative())
       ->capture_default_str();
   cmd->add_option("--threads", opts->threads, "worker threads (results do not depend on it)")
-      ->check(CLI::Range(1, 64))
+      ->check(WholeNumberIn(1, 64))
       ->capture_default_str();
   cmd->add_option("--eval-episodes", opts->eval_episodes, "episodes of the final evaluation")
-      ->check(CLI::PositiveNumber)
+      ->check(WholeNumberOf<int>(1))
       ->capture_default_str();
   cmd->add_option("--eval-seed", opts->eval_seed, "run seed of the final evaluation")
+      ->check(WholeNumberOf<std::uint64_t>())
       ->capture_default_str();
   cmd->add_option("--eval-every", opts->eval_every,
                   "steps between validations of the deterministic policy; the best is saved")
+      ->check(WholeNumberOf<std::int64_t>())
       ->capture_default_str();
   cmd->add_option("--validation-episodes", opts->validation_episodes, "episodes per validation")
-      ->check(CLI::PositiveNumber)
+      ->check(WholeNumberOf<int>(1))
       ->capture_default_str();
   cmd->add_option("--validation-seed", opts->validation_seed, "run seed of the validation episodes")
+      ->check(WholeNumberOf<std::uint64_t>())
       ->capture_default_str();
   cmd->add_option("--progress-seconds", opts->progress_seconds, "seconds between progress lines")
+      ->check(NonNegative())
       ->capture_default_str();
   return Bind(cmd, opts, &RunPretrain);
 }

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/plot_script.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
@@ -241,8 +242,7 @@ Subcommand RegisterQosSweep(CLI::App& app) {
       "the experiment every variant runs (protobuf text; default: the embedded default "
       "experiment); the flags below override it");
   cmd->get_option("--budget")
-      ->description("joint environment steps per run (default: the variants file's budget)")
-      ->check(CLI::PositiveNumber);
+      ->description("joint environment steps per run (default: the variants file's budget)");
   cmd->add_option("--profiles", opts->profiles,
                   "comma-separated variants of the variants file, run in this order (default: "
                   "all of them)");
@@ -258,7 +258,7 @@ Subcommand RegisterQosSweep(CLI::App& app) {
                 "keep each run's capture.pcap (default: removed once wire.json is written)");
   cmd->add_option("--timeout", l.timeout_s,
                   "stop a variant's run after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--bin-dir", l.bin_dir, "directory of the DDS executables (as for launch)")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("!--no-plots", opts->plots, "write the tables only");

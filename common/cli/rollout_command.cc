@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
@@ -135,7 +136,7 @@ Subcommand RegisterRollout(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "rollout", "run the frozen policy: one JSON line per episode and a summary line");
   AddExperimentFlags(*cmd, &opts->experiment, /*with_seed=*/true);
-  cmd->add_option("--episodes", opts->episodes, "number of episodes")->check(CLI::PositiveNumber);
+  cmd->add_option("--episodes", opts->episodes, "number of episodes")->check(WholeNumberOf<int>(1));
   auto* ckpt = cmd->add_option(
       "--checkpoint", opts->checkpoint,
       "policy checkpoint (default: the shipped checkpoint of the environment if present)");

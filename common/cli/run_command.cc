@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
 #include "common/launch/run_dir.h"
@@ -65,6 +66,7 @@ Subcommand RegisterRun(CLI::App& app) {
   AddOverwriteFlag(*cmd, opts.get());
   cmd->add_option("--progress-seconds", opts->progress_seconds,
                   "seconds between progress lines on stderr (0: none)")
+      ->check(NonNegative())
       ->capture_default_str();
   return Bind(cmd, opts, &RunRun);
 }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/subcommand.h"
 #include "common/launch/domain.h"
 #include "common/protocol/messages.h"
@@ -112,16 +113,16 @@ Subcommand RegisterSecurity(CLI::App& app) {
       "governance document and one signed permissions document per process, each granting "
       "exactly the topics of its role (docs/SECURITY.md); private keys are written 0600");
   init->add_option("DIR", opts->dir, "the security directory")->required();
-  init->add_option("--robots", opts->robots, "robots of the team")->check(CLI::Range(1, 4));
+  init->add_option("--robots", opts->robots, "robots of the team")->check(WholeNumberIn(1, 4));
   init->add_option("--domain", opts->domain, "the DDS domain id the runs will use")
       ->required()
-      ->check(CLI::Range(0, launch::kMaxDomainId));
+      ->check(WholeNumberIn(0, launch::kMaxDomainId));
   init->add_option("--protection", opts->protection,
                    "what the governance requires of every topic's data: sign or encrypt")
       ->check(CLI::IsMember({"sign", "encrypt"}));
   init->add_option("--valid-days", opts->valid_days,
                    "validity of the identities and permissions, from now")
-      ->check(CLI::Range(1, 3650));
+      ->check(WholeNumberIn(1, 3650));
   init->footer(
       "Use it with: dcada launch --security-dir DIR --domain D (on every host, the same DIR). "
       "Exit status 0, or 2 on a usage error or a file problem (the message names the file).");

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
@@ -170,7 +171,7 @@ Subcommand RegisterSweep(CLI::App& app) {
       ->required();
   cmd->add_option("--jobs", opts->jobs,
                   "runs at a time, one thread each (results do not depend on it)")
-      ->check(CLI::Range(1, 256))
+      ->check(WholeNumberIn(1, 256))
       ->capture_default_str();
   cmd->add_option("--out", opts->out,
                   "sweep directory: runs/<env>/<level>/<method>[-<ablation>]/<stress>/seed<N>/ "
@@ -181,7 +182,7 @@ Subcommand RegisterSweep(CLI::App& app) {
                   "together are the whole sweep");
   cmd->add_option("--budget", opts->budget,
                   "joint environment steps per run (overrides the plan's budget)")
-      ->check(CLI::PositiveNumber);
+      ->check(WholeNumberIn(1, config::kMaxBudget));
   cmd->footer(
       "A run is finished when its summary.json exists. Ctrl-C or SIGTERM stops between two "
       "rollouts: finished runs stay, the interrupted ones are redone by the same command. "

@@ -22,8 +22,6 @@ using internal::Locator;
 using internal::Parsed;
 using internal::Presence;
 
-constexpr std::uint64_t kMaxBudget = 1'000'000'000'000ULL;
-
 // the flags as a config layer
 schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   schema::ExperimentConfig c;

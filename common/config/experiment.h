@@ -12,6 +12,9 @@
 
 namespace dcada::config {
 
+/// The largest budget (joint environment steps) of a run.
+inline constexpr std::uint64_t kMaxBudget = 1'000'000'000'000ULL;
+
 /// The largest max_batch (protocol::kMaxBatch, the capacity of a batched message).
 inline constexpr int kMaxBatch = 16;
 

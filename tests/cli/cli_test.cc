@@ -208,13 +208,60 @@ TEST(CliTest, RunLaunchAndQosSweepShareTheRunFlags) {
 TEST(CliTest, EveryCommandLineErrorExitsTwoAndNoValueWrapsAround) {
   const Result minus = Dcada("run --seed -1 --out /nonexistent/x");
   EXPECT_EQ(minus.status, 2);
-  EXPECT_NE(minus.out.find("'-1' is not a whole number"), std::string::npos) << minus.out;
+  EXPECT_NE(minus.out.find("--seed: -1 is out of range; allowed 0..18446744073709551615"),
+            std::string::npos)
+      << minus.out;
   EXPECT_EQ(Dcada("run --seed 18446744073709551616 --out /nonexistent/x").status, 2);
   EXPECT_EQ(Dcada("launch --budget -5 --out /nonexistent/x").status, 2);
   EXPECT_EQ(Dcada("run --no-such-flag").status, 2);
   EXPECT_EQ(Dcada("no-such-command").status, 2);
   EXPECT_EQ(Dcada("run --max-batch 17 --out /nonexistent/x").status, 2);
   EXPECT_EQ(Dcada("--help").status, 0);
+}
+
+// every numeric flag's error names the flag and its real range: no wrapped value, no
+// 300-digit bound of a double, no bare "could not convert"
+TEST(CliTest, RangeErrorsNameTheFlagAndItsRealBounds) {
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"run --budget 99999999999999999999999",
+       "--budget: 99999999999999999999999 is out of range; allowed 1..1000000000000"},
+      {"run --budget 0", "--budget: 0 is out of range; allowed 1..1000000000000"},
+      {"run --budget -1", "--budget: -1 is out of range; allowed 1..1000000000000"},
+      {"run --budget 1e6", "--budget: '1e6' is not a whole number; allowed 1..1000000000000"},
+      {"run --seed -1", "--seed: -1 is out of range; allowed 0..18446744073709551615"},
+      {"run --seed 18446744073709551616",
+       "--seed: 18446744073709551616 is out of range; allowed 0..18446744073709551615"},
+      {"run --max-batch 0", "--max-batch: 0 is out of range; allowed 1..16"},
+      {"run --max-batch 99999999999", "--max-batch: 99999999999 is out of range; allowed 1..16"},
+      {"run --progress-seconds -1",
+       "--progress-seconds: -1 is out of range; allowed a number >= 0"},
+      {"launch --domain 999", "--domain: 999 is out of range; allowed 0..232"},
+      {"launch --domain -1", "--domain: -1 is out of range; allowed 0..232"},
+      {"launch --omit-robot 4", "--omit-robot: 4 is out of range; allowed 0..3"},
+      {"launch --action-timeout-ms -1",
+       "--action-timeout-ms: -1 is out of range; allowed a number >= 0"},
+      {"launch --timeout 1e999", "--timeout: 1e999 is out of range; allowed a number >= 0"},
+      {"sweep --plan x --jobs 0", "--jobs: 0 is out of range; allowed 1..256"},
+      {"sweep --plan x --budget 0", "--budget: 0 is out of range; allowed 1..1000000000000"},
+      {"qos-sweep --budget 0", "--budget: 0 is out of range; allowed 1..1000000000000"},
+      {"qos-sweep --budget 99999999999999999999",
+       "--budget: 99999999999999999999 is out of range; allowed 1..1000000000000"},
+      {"rollout --episodes 99999999999",
+       "--episodes: 99999999999 is out of range; allowed 1..2147483647"},
+      {"pretrain --env mapping --steps 0",
+       "--steps: 0 is out of range; allowed 1..9223372036854775807"},
+      {"pretrain --env mapping --lr 0", "--lr: 0 is out of range; allowed a number > 0"},
+      {"security init x --domain 999", "--domain: 999 is out of range; allowed 0..232"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Dcada(std::string(c.args) + " --out /nonexistent/x");
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_EQ(r.out.substr(0, r.out.find('\n')), c.message) << c.args << "\n" << r.out;
+  }
 }
 
 // a run directory with an earlier run's results is refused, and --overwrite removes them
