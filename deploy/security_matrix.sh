@@ -32,7 +32,7 @@ for mode in none other_ca robot1 off; do
   security=(--security sign --security-dir "$dir/pki")
   [ "$mode" = off ] && security=(--security off)
   set +e
-  "$bin/dcada" launch "${flags[@]}" --domain "$domain" "${security[@]}" --out "$dir/run" \
+  "$bin/dcada" launch "${flags[@]}" --domain "$domain" --share-domain "${security[@]}" --out "$dir/run" \
     > /dev/null 2> "$dir/launch.err"
   echo $? > "$dir/exit"
   set -e

@@ -56,7 +56,10 @@ struct LaunchOptions {
   std::string team_qos;
   std::string logger_qos;
   std::optional<double> action_timeout_ms;
-  std::optional<int> domain;      ///< DDS domain id; default: one free on this machine
+  std::optional<int> domain;  ///< DDS domain id; default: one free on this machine
+  /// with `domain`: other participants on it are expected (an observer, a test's rogue); its
+  /// bound ports are then no error (another dcada launch holding it still is)
+  bool share_domain = false;
   std::string bin_dir;            ///< the DDS executables; default: this executable's directory
   std::optional<int> omit_robot;  ///< test hook: robot I is not started
   double timeout_s = 0;           ///< the whole run; 0: none

@@ -163,10 +163,14 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
           launch::DomainLockFile(dir, d).string() + "); omit --domain to have a free one chosen");
     }
     if (!launch::DomainPortsFree(d, kParticipants)) {
-      throw std::invalid_argument("--domain " + std::to_string(d) + ": DDS domain " +
-                                  std::to_string(d) +
-                                  " is in use (its RTPS ports are bound by another process on "
-                                  "this machine); omit --domain to have a free one chosen");
+      if (!opts.share_domain) {
+        throw std::invalid_argument(
+            "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+            " is in use (its RTPS ports are bound by another process on this machine); omit "
+            "--domain to have a free one chosen, or pass --share-domain if its other "
+            "participants are expected");
+      }
+      spdlog::warn("launch: DDS domain {} has other participants (--share-domain)", d);
     }
     *lock = std::move(*held);
     return d;
@@ -215,6 +219,11 @@ Subcommand RegisterLaunch(CLI::App& app) {
       ->check(NonNegative());
   cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
       ->check(WholeNumberIn(0, launch::kMaxDomainId));
+  cmd->add_flag("--share-domain", opts->share_domain,
+                "with --domain: other participants on it are expected (an observer, a test's "
+                "rogue), so its bound ports are no error; another dcada launch holding the "
+                "domain still is")
+      ->needs("--domain");
   cmd->add_option("--bin-dir", opts->bin_dir,
                   "directory of dcada_sim_server, dcada_robot_agent and dcada_coordinator "
                   "(default: this executable's directory)")

@@ -113,7 +113,7 @@ TEST(Distributed, RobotsGetOnlyTheirOwnObservationsAndTheCoordinatorNone) {
   // without DDS Security: the observer has no identity of the run (tests/security has the
   // secured runs)
   args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
-                             "--security", "off"});
+                             "--share-domain", "--security", "off"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   const auto by_participant = ReaderTopicsByParticipant(domain, &launcher);
 

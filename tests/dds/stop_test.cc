@@ -62,7 +62,7 @@ TEST_P(StopTest, ASigtermedProcessReportsItsFailureAndTheLauncherNamesIt) {
   std::vector<std::string> args = RunFlags("dcada", "10000000");
   // without DDS Security: the observer has no identity of the run
   args.insert(args.begin(), {"launch", "--out", run.string(), "--domain", std::to_string(domain),
-                             "--security", "off"});
+                             "--share-domain", "--security", "off"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   const auto started = Clock::now() + 60s;
   while (ReadFile(run / "logs" / "coordinator.log").find("starting the run") == std::string::npos &&

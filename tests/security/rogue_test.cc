@@ -85,8 +85,9 @@ TEST_P(RogueTest, ASecuredRunGivesARogueNothingAndTakesNothingFromIt) {
   const std::unique_ptr<Child> rogue = StartRogue(tmp.path(), domain, identity);
   const fs::path dist = tmp.path() / "dist";
   std::vector<std::string> args = RunFlags("dcada", kBudget);
-  args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
-                             "--security", "sign", "--security-dir", pki.string()});
+  args.insert(args.begin(),
+              {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
+               "--share-domain", "--security", "sign", "--security-dir", pki.string()});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
   rogue->Wait(0s);  // SIGTERM: it writes what it saw
@@ -129,7 +130,7 @@ TEST(Security, WithoutSecurityTheRogueFailsTheRunNamingTheTopic) {
   const fs::path dist = tmp.path() / "dist";
   std::vector<std::string> args = RunFlags("dcada", kBudget);
   args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
-                             "--security", "off"});
+                             "--share-domain", "--security", "off"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   EXPECT_EQ(launcher.Wait(), 1);
   rogue->Wait(0s);
@@ -154,7 +155,7 @@ TEST(Security, ACertificateOfAnotherCaStopsTheLaunchNamingTheFile) {
   const fs::path dist = tmp.path() / "dist";
   std::vector<std::string> args = RunFlags("dcada", kBudget);
   args.insert(args.begin(), {"launch", "--out", dist.string(), "--domain", std::to_string(domain),
-                             "--security-dir", pki.string()});
+                             "--share-domain", "--security-dir", pki.string()});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   EXPECT_EQ(launcher.Wait(), 2);
   const std::string log = launcher.log();
