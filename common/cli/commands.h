@@ -35,8 +35,10 @@ struct RunOptions {
   std::string checkpoint;               ///< overrides the experiment's checkpoint
   std::optional<int> max_batch;         ///< overrides the experiment's max_batch
   std::string out;                      ///< result directory
-  double progress_seconds = 10.0;       ///< seconds between progress lines on stderr (0: none)
-  std::string command_line;             ///< recorded in metadata.json
+  /// remove an earlier run's results from `out` first (else such a directory is refused)
+  bool overwrite = false;
+  double progress_seconds = 10.0;  ///< seconds between progress lines on stderr (0: none)
+  std::string command_line;        ///< recorded in metadata.json
   /// the experiment overrides of these flags (those left empty keep the config's values)
   config::Overrides ToOverrides() const;
 };
@@ -54,7 +56,10 @@ struct LaunchOptions {
   std::string team_qos;
   std::string logger_qos;
   std::optional<double> action_timeout_ms;
-  std::optional<int> domain;      ///< DDS domain id; default: one free on this machine
+  std::optional<int> domain;  ///< DDS domain id; default: one free on this machine
+  /// with `domain`: other participants on it are expected (an observer, a test's rogue); its
+  /// bound ports are then no error (another dcada launch holding it still is)
+  bool share_domain = false;
   std::string bin_dir;            ///< the DDS executables; default: this executable's directory
   std::optional<int> omit_robot;  ///< test hook: robot I is not started
   double timeout_s = 0;           ///< the whole run; 0: none
@@ -116,6 +121,13 @@ std::vector<std::string> RunIdentities(int robots);
 /// identity and the domain, or a fresh set for this run in RUN/security. Throws naming the file.
 std::filesystem::path PrepareSecurity(const std::string& mode, const std::string& security_dir,
                                       const std::filesystem::path& run, int domain);
+
+struct CheckpointRehashOptions {
+  std::vector<std::string> files;
+};
+/// `dcada checkpoint rehash FILE...`: adds the content hash to checkpoints written before they
+/// carried one (config::RehashCheckpoint); one line per file on out.
+int RunCheckpointRehash(const CheckpointRehashOptions& opts, std::ostream& out);
 
 struct WireOptions {
   std::string run_dir;  ///< the run directory (results and capture)

@@ -15,10 +15,12 @@
 #include <thread>
 
 #include "common/cli/commands.h"
+#include "common/cli/flag_checks.h"
 #include "common/cli/policy_source.h"
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/launch/domain.h"
+#include "common/launch/run_dir.h"
 #include "common/launch/stop_signals.h"
 #include "common/launch/supervise.h"
 #include "common/launch/supervisor.h"
@@ -79,12 +81,8 @@ std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::p
   return specs;
 }
 
-// the results of an earlier run in the same directory must not pass for this run's
-void RemoveStaleResults(const fs::path& run) {
-  for (const char* name : {"summary.json", "episodes.jsonl", "metadata.json", "processes.json"}) {
-    fs::remove(run / name);
-  }
-  fs::remove_all(run / "proc");
+// (an earlier run's results were refused or removed by the RunDirClaim)
+void MakeRunSubdirs(const fs::path& run) {
   fs::create_directories(run / "logs");
   fs::create_directories(run / "proc");
 }
@@ -152,16 +150,30 @@ void LogProcessTable(const launch::Supervisor& sup) {
 int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
   constexpr int kParticipants = 2 + kRobots;
   if (opts.domain) {
-    std::optional<launch::DomainLock> held =
-        launch::DomainLock::TryAcquire(launch::DefaultLockDir(), *opts.domain);
-    if (!held || !launch::DomainPortsFree(*opts.domain, kParticipants)) {
-      spdlog::warn(
-          "launch: DDS domain {} is in use (its ports, or another dcada launch); the "
-          "runs may meet",
-          *opts.domain);
+    // a given id in use is an error: the runs would meet (and fail on each other's writers)
+    const int d = *opts.domain;
+    const fs::path dir = launch::DefaultLockDir();
+    std::optional<launch::DomainLock> held = launch::DomainLock::TryAcquire(dir, d);
+    if (!held) {
+      const std::optional<long> pid = launch::DomainLock::HolderPid(dir, d);
+      throw std::invalid_argument(
+          "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+          " is in use by another dcada launch (" +
+          (pid ? "pid " + std::to_string(*pid) : std::string("pid unknown")) + ", holding " +
+          launch::DomainLockFile(dir, d).string() + "); omit --domain to have a free one chosen");
     }
-    if (held) *lock = std::move(*held);
-    return *opts.domain;
+    if (!launch::DomainPortsFree(d, kParticipants)) {
+      if (!opts.share_domain) {
+        throw std::invalid_argument(
+            "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+            " is in use (its RTPS ports are bound by another process on this machine); omit "
+            "--domain to have a free one chosen, or pass --share-domain if its other "
+            "participants are expected");
+      }
+      spdlog::warn("launch: DDS domain {} has other participants (--share-domain)", d);
+    }
+    *lock = std::move(*held);
+    return d;
   }
   launch::DomainChoice choice = launch::ChooseDomain();
   spdlog::info("launch: DDS domain {} chosen (its ports are free here; {} ids skipped)",
@@ -190,6 +202,7 @@ Subcommand RegisterLaunch(CLI::App& app) {
       "Cyclone DDS; writes the same results as run plus processes.json");
   AddRunFlags(*cmd, &opts->run);
   cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/)")->required();
+  AddOverwriteFlag(*cmd, &opts->run);
   const auto join = [](const std::vector<std::string>& names) {
     std::string text;
     for (const std::string& n : names) text.append(text.empty() ? "" : ", ").append(n);
@@ -203,15 +216,20 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->add_option("--logger-qos", opts->logger_qos, "QoS profile of the logger channel");
   cmd->add_option("--action-timeout-ms", opts->action_timeout_ms,
                   "how long the simulator waits for a step's actions (0: for ever)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
-      ->check(CLI::Range(0, launch::kMaxDomainId));
+      ->check(WholeNumberIn(0, launch::kMaxDomainId));
+  cmd->add_flag("--share-domain", opts->share_domain,
+                "with --domain: other participants on it are expected (an observer, a test's "
+                "rogue), so its bound ports are no error; another dcada launch holding the "
+                "domain still is")
+      ->needs("--domain");
   cmd->add_option("--bin-dir", opts->bin_dir,
                   "directory of dcada_sim_server, dcada_robot_agent and dcada_coordinator "
                   "(default: this executable's directory)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--timeout", opts->timeout_s, "stop the run after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_flag("--capture", opts->capture,
                 "record the run's DDS traffic on lo into DIR/capture.pcap (needs root or "
                 "CAP_NET_RAW) and write DIR/wire.json and DIR/wire.md at the end (dcada wire)");
@@ -226,7 +244,7 @@ Subcommand RegisterLaunch(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--omit-robot", opts->omit_robot,
                   "test hook: do not start robot I (a robot that never appears)")
-      ->check(CLI::Range(0, kRobots - 1));
+      ->check(WholeNumberIn(0, kRobots - 1));
   cmd->footer(
       "Exit status 0 when every process exited with status 0 and summary.json was written; 1 "
       "when a process failed (all are stopped; the message names it); 128 + the signal on "
@@ -256,6 +274,9 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   const fs::path run = opts.run.out;
   launch::DomainLock domain_lock;
   const int domain = ChooseDomainId(opts, &domain_lock);
+  // the run directory is this run's until it ends: refused when it holds an earlier run's
+  // results (unless --overwrite) or another run holds it
+  const launch::RunDirClaim claim(run, opts.run.overwrite);
   // DDS Security: a fresh PKI for this run (or the user's, checked) before anything starts
   const fs::path security_dir = PrepareSecurity(opts.security, opts.security_dir, run, domain);
   if (!security_dir.empty()) {
@@ -269,15 +290,12 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   // the capture starts before anything else: a missing permission fails here, clearly
   std::unique_ptr<wire::LiveCapture> capture;
   if (opts.capture) {
-    fs::create_directories(run);
     capture =
         std::make_unique<wire::LiveCapture>("lo", wire::DomainFilter(domain), run / "capture.pcap");
-    fs::remove(run / "wire.json");
-    fs::remove(run / "wire.md");
     spdlog::info("launch: capturing '{}' on lo into {}", wire::DomainFilter(domain),
                  (run / "capture.pcap").string());
   }
-  RemoveStaleResults(run);
+  MakeRunSubdirs(run);
   core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
   spdlog::info(
       "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "

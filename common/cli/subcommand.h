@@ -47,6 +47,7 @@ Subcommand RegisterReport(CLI::App& app);
 Subcommand RegisterWire(CLI::App& app);
 Subcommand RegisterQosSweep(CLI::App& app);
 Subcommand RegisterSecurity(CLI::App& app);
+Subcommand RegisterCheckpoint(CLI::App& app);
 
 /// Adds --config (named config_flag), --env, --level and --stress, and --seed when with_seed.
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
@@ -56,5 +57,8 @@ void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
 /// experiment flags with --seed, then --method, --ablation, --budget and --checkpoint. Each
 /// command adds its own --out and the flags only it has.
 void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag = "--config");
+
+/// --overwrite of `run` and `launch`: an earlier run's results in --out are removed first.
+void AddOverwriteFlag(CLI::App& cmd, RunOptions* run);
 
 }  // namespace dcada::cli
