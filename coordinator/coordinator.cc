@@ -216,18 +216,19 @@ void Coordinator::Process(const Pending& p, protocol::Outbox* out) {
       // local fine-tuning with CRN: the due episode's first Tc steps are the gradient
       // rollout's baseline
       if (schedule_ == Schedule::kLocalFt && config_.method.crn && Due(log_.nominal_episodes)) {
-        Broadcast(&logged, protocol::ReturnKind::kDiscountedPrefix, p.report.prefix_discounted_ret,
-                  out);
+        Broadcast(p, protocol::ReturnKind::kDiscountedPrefix, p.report.prefix_discounted_ret, out);
+        logged.return_broadcast = true;
       }
       return;
     case protocol::Purpose::kBaseline:
     case protocol::Purpose::kCandidate:
       // sent already if its decision was made before it was logged (Decide)
-      if (!p.return_sent) Broadcast(&logged, protocol::ReturnKind::kTotal, p.report.ret, out);
+      if (!p.return_sent) Broadcast(p, protocol::ReturnKind::kTotal, p.report.ret, out);
       logged.return_broadcast = true;
       return;
     case protocol::Purpose::kGradient:
-      Broadcast(&logged, protocol::ReturnKind::kDiscounted, p.report.discounted_ret, out);
+      Broadcast(p, protocol::ReturnKind::kDiscounted, p.report.discounted_ret, out);
+      logged.return_broadcast = true;
       return;
   }
 }
@@ -399,10 +400,7 @@ void Coordinator::Decide(protocol::Outbox* out) {
   const auto decision = static_cast<std::int64_t>(log_.decisions.size()) - 1;
   for (Pending& p : started_rollouts_) {
     if (p.decision != decision || p.return_sent) continue;
-    RolloutRecord unlogged;
-    unlogged.rollout_id = p.rollout_id;
-    unlogged.purpose = p.purpose;
-    Broadcast(&unlogged, protocol::ReturnKind::kTotal, p.report.ret, out);
+    Broadcast(p, protocol::ReturnKind::kTotal, p.report.ret, out);
     p.return_sent = true;
   }
   // R_m from the returns in slot order (S baseline rollouts, then S per candidate); m* =
@@ -435,16 +433,15 @@ void Coordinator::Decide(protocol::Outbox* out) {
   }
 }
 
-void Coordinator::Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
+void Coordinator::Broadcast(const Pending& p, protocol::ReturnKind kind, double value,
                             protocol::Outbox* out) {
   protocol::RolloutReturn r;
   r.seq = next_seq_++;
-  r.rollout_id = rec->rollout_id;
-  r.purpose = rec->purpose;
+  r.rollout_id = p.rollout_id;
+  r.purpose = p.purpose;
   r.kind = kind;
   r.value = value;
   out->emplace_back(r);
-  rec->return_broadcast = true;
   ++log_.returns_broadcast;
   ++log_.team_messages;
 }

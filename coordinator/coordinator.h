@@ -105,8 +105,8 @@ class Coordinator {
   void MaybeDecide(protocol::Outbox* out);
   void StartDecision(protocol::Outbox* out);
   void Decide(protocol::Outbox* out);
-  void Broadcast(RolloutRecord* rec, protocol::ReturnKind kind, double value,
-                 protocol::Outbox* out);
+  /// Sends rollout p's return (the caller marks its record's return_broadcast).
+  void Broadcast(const Pending& p, protocol::ReturnKind kind, double value, protocol::Outbox* out);
   void SendEvent(protocol::EventKind kind, std::int32_t robot, std::uint32_t round,
                  std::int32_t count, protocol::Outbox* out);
   void Finish(protocol::Outbox* out);

@@ -179,10 +179,6 @@ std::vector<dds_instance_handle_t> MatchedHandles(dds_entity_t endpoint, bool wr
   }
 }
 
-std::vector<dds_instance_handle_t> Writer::MatchedReaders() const {
-  return MatchedHandles(writer_.get(), true);
-}
-
 bool Writer::WaitForAcks(std::chrono::milliseconds timeout) {
   return dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
 }

@@ -103,8 +103,6 @@ class Writer {
   void Write(const void* sample);
   /// Subscriptions matched now.
   std::uint32_t matched() const;
-  /// The instance handles of the subscriptions matched now.
-  std::vector<dds_instance_handle_t> MatchedReaders() const;
   /// Waits until every matched reader has acknowledged what was written.
   bool WaitForAcks(std::chrono::milliseconds timeout);
   std::uint64_t written() const { return written_; }

@@ -43,10 +43,7 @@ std::size_t SampleReader::TakeAll() {
                                  "in the run's domain)");
       }
       if (!info.valid_data) continue;
-      if (!locked_ && !deliver_before_lock_) {
-        ++dropped_before_lock_;
-        continue;
-      }
+      if (!locked_ && !deliver_before_lock_) continue;
       ++handed;
       on_sample_(samples_[static_cast<std::size_t>(i)]);
     }
@@ -60,10 +57,6 @@ std::uint32_t SampleReader::matched() const {
   dds_subscription_matched_status_t st{};
   if (dds_get_subscription_matched_status(reader_.get(), &st) < 0) return 0;
   return st.current_count;
-}
-
-std::vector<dds_instance_handle_t> SampleReader::MatchedWriters() const {
-  return MatchedHandles(reader_.get(), false);
 }
 
 void SampleReader::LockWriters(std::vector<dds_instance_handle_t> writers) {

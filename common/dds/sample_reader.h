@@ -30,20 +30,14 @@ class SampleReader {
   dds_entity_t condition() const { return condition_.get(); }
   /// Publications matched now.
   std::uint32_t matched() const;
-  /// The instance handles of the publications matched now.
-  std::vector<dds_instance_handle_t> MatchedWriters() const;
   /// From now on only `writers` (publication handles) may deliver: a sample of any other writer
   /// (a participant that joined later) is not handed over, and TakeAll throws naming the topic
   /// and the writer (docs/SECURITY.md §Checked senders). Before, samples are handed over only
   /// with deliver_before_lock (the default; the nodes turn it off for every reader but the
   /// coordinator's process statuses: the run sends a node nothing before its peers are
-  /// checked), else dropped and counted in dropped_before_lock.
+  /// checked), else dropped.
   void LockWriters(std::vector<dds_instance_handle_t> writers);
   void set_deliver_before_lock(bool deliver) { deliver_before_lock_ = deliver; }
-  std::uint64_t dropped_before_lock() const { return dropped_before_lock_; }
-  bool locked() const { return locked_; }
-  /// Whether `writer` may deliver (always, before LockWriters).
-  bool Allowed(dds_instance_handle_t writer) const;
   const std::string& topic() const { return topic_; }
   /// Takes every sample the reader holds, kBatch per dds_take, into the reader's own samples,
   /// which are reused (a sequence's buffer grows once, then no sample allocates), and calls
@@ -65,8 +59,9 @@ class SampleReader {
   std::string topic_;
   bool locked_ = false;
   bool deliver_before_lock_ = true;
-  std::uint64_t dropped_before_lock_ = 0;
   std::vector<dds_instance_handle_t> allowed_;
+  /// Whether `writer` may deliver (always, before LockWriters).
+  bool Allowed(dds_instance_handle_t writer) const;
 };
 
 /// "writer <GUID> of participant <GUID> (process <name>, pid <pid>, host <host>)" for a matched
