@@ -34,6 +34,7 @@ CoordinatorConfig CoordinatorConfig::From(const config::Experiment& experiment) 
   c.horizon = experiment.env.common.horizon;
   c.method = experiment.method;
   c.max_batch = experiment.max_batch;
+  c.checkpoint_episodes = experiment.checkpoint_episodes;
   return c;
 }
 
@@ -77,6 +78,7 @@ Coordinator::Coordinator(const CoordinatorConfig& config)
     if (!(m.short_rollout_fraction > 0.0)) Invalid(m.kind, "short_rollout_fraction must be > 0");
     tc_ = ShortRolloutSteps(config.horizon, m.short_rollout_fraction);
   }
+  if (config.checkpoint_episodes < 0) Invalid(m.kind, "checkpoint_episodes must be >= 0");
   if (max_batch_ < 1 || max_batch_ > protocol::kMaxBatch) {
     Invalid(m.kind, "max_batch must be in [1, 16]");
   }
@@ -282,6 +284,11 @@ void Coordinator::Plan(protocol::Outbox* out) {
   // and max_batch; they go to the simulator as one group
   std::size_t group = 0;
   while (!finished_ && running_ < max_batch_ && next_ != Next::kDecide) {
+    // a checkpoint waits until nothing runs (so its position does not depend on timing)
+    if (CheckpointDue()) {
+      if (!started_rollouts_.empty()) break;
+      SendCheckpoint(out);
+    }
     Pending p = NextRollout();
     const std::uint64_t remaining = config_.budget - log_.steps_used;
     const auto length = static_cast<std::uint64_t>(p.length);
@@ -456,6 +463,60 @@ void Coordinator::SendEvent(protocol::EventKind kind, std::int32_t robot, std::u
   e.count = count;
   out->emplace_back(e);
   ++log_.team_messages;
+}
+
+bool Coordinator::CheckpointDue() const {
+  const auto every = static_cast<std::uint64_t>(config_.checkpoint_episodes);
+  return every > 0 && (next_ == Next::kNominal || next_ == Next::kPerturb) &&
+         planned_nominal_ > 0 && planned_nominal_ % every == 0 &&
+         checkpointed_at_ != planned_nominal_;
+}
+
+void Coordinator::SendCheckpoint(protocol::Outbox* out) {
+  checkpointed_at_ = planned_nominal_;
+  CheckpointRecord c;
+  c.index = static_cast<std::uint32_t>(log_.checkpoints.size() + 1);
+  c.seq = next_seq_;
+  c.rollouts = log_.rollouts.size();
+  c.decisions = log_.decisions.size();
+  c.steps_used = log_.steps_used;
+  c.nominal_episodes = log_.nominal_episodes;
+  log_.checkpoints.push_back(c);
+  protocol::TeamEvent e;
+  e.seq = next_seq_++;
+  e.kind = protocol::EventKind::kCheckpoint;
+  e.robot = protocol::kNone;
+  e.round = c.index;
+  e.count = static_cast<std::int32_t>(log_.nominal_episodes);
+  out->emplace_back(e);  // not one of the method's team messages
+}
+
+protocol::Outbox Coordinator::ResumeAt(std::uint32_t checkpoint,
+                                       const std::vector<protocol::RolloutReport>& reports) {
+  if (started_) throw std::logic_error("coordinator: ResumeAt on a started coordinator");
+  if (checkpoint == 0) throw std::invalid_argument("coordinator: checkpoints count from 1");
+  protocol::Outbox out;
+  Start(&out);
+  std::size_t scanned = 0;
+  std::size_t next = 0;
+  for (;;) {
+    for (; scanned < out.size(); ++scanned) {
+      const auto* e = std::get_if<protocol::TeamEvent>(&out[scanned]);
+      if (e != nullptr && e->kind == protocol::EventKind::kCheckpoint && e->round == checkpoint) {
+        return {out.begin() + static_cast<std::ptrdiff_t>(scanned + 1), out.end()};
+      }
+    }
+    if (finished_) {
+      throw std::runtime_error("coordinator: the run ends before checkpoint " +
+                               std::to_string(checkpoint));
+    }
+    if (next == reports.size()) {
+      throw std::runtime_error("coordinator: the journal has " + std::to_string(reports.size()) +
+                               " reports, which end before checkpoint " +
+                               std::to_string(checkpoint));
+    }
+    Handle(reports[next++], &out);
+  }
 }
 
 void Coordinator::Finish(protocol::Outbox* out) {

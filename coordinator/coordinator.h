@@ -20,6 +20,9 @@ struct CoordinatorConfig {
   /// The most rollouts of one batch (1: one rollout at a time). Methods whose robots change
   /// state within a rollout (obs_norm, local_ft) always run one at a time.
   int max_batch = 1;
+  /// A checkpoint (a consistent point, docs/FAULTS.md §Checkpoints) before every nominal episode
+  /// whose index is a positive multiple of this (0: none). Results do not depend on it.
+  int checkpoint_episodes = 0;
 
   static CoordinatorConfig From(const config::Experiment& experiment);
 };
@@ -66,6 +69,14 @@ class Coordinator {
   template <class T>
   void Handle(const T&, protocol::Outbox*) = delete;
 
+  /// Instead of Start: rebuilds the state the coordinator had right after sending checkpoint
+  /// `checkpoint` (1-based), by running the schedule again with `reports`, the reports it
+  /// logged, in log order (it sends nothing); returns the messages it sends after that
+  /// checkpoint's marker, which a resumed run sends first. Throws std::runtime_error when the
+  /// reports end before the checkpoint, or do not fit the schedule (another run's journal).
+  protocol::Outbox ResumeAt(std::uint32_t checkpoint,
+                            const std::vector<protocol::RolloutReport>& reports);
+
   /// The budget is spent and RunEnd was sent.
   bool finished() const { return finished_; }
   const RunLog& log() const { return log_; }
@@ -110,6 +121,9 @@ class Coordinator {
   void SendEvent(protocol::EventKind kind, std::int32_t robot, std::uint32_t round,
                  std::int32_t count, protocol::Outbox* out);
   void Finish(protocol::Outbox* out);
+  /// Whether the schedule's cursor is at a checkpoint that has not been sent.
+  bool CheckpointDue() const;
+  void SendCheckpoint(protocol::Outbox* out);
   std::uint64_t EvaluationSeed(std::int32_t candidate, std::uint32_t repeat) const;
   bool Due(std::uint64_t nominal_episodes) const;
 
@@ -137,9 +151,10 @@ class Coordinator {
   bool decision_started_ = false;
   std::uint32_t round_ = 0;
   std::int32_t decision_robot_ = 0;
-  int eval_slot_ = 0;                 // (candidate + 1) * S + repeat of the next evaluation
-  int eval_reported_ = 0;             // the current decision's evaluations reported
-  std::vector<double> eval_returns_;  // per slot, summed in slot order by Decide
+  int eval_slot_ = 0;                  // (candidate + 1) * S + repeat of the next evaluation
+  int eval_reported_ = 0;              // the current decision's evaluations reported
+  std::vector<double> eval_returns_;   // per slot, summed in slot order by Decide
+  std::uint64_t checkpointed_at_ = 0;  // planned_nominal_ of the newest checkpoint
   RunLog log_;
   CoordinatorStats stats_;
 };

@@ -13,6 +13,7 @@
 #include "common/dds/wire.h"
 #include "common/policy/policy_source.h"
 #include "common/protocol/topics.h"
+#include "common/results/journal.h"
 #include "common/results/results.h"
 #include "coordinator/coordinator.h"
 
@@ -84,7 +85,7 @@ class CoordinatorNode : internal::NodeBase {
     spdlog::info("coordinator: every process is ready; starting the run");
     last_report_ = Clock::now();
     try {
-      coordinator_.Start(&out_);
+      StartOrResume();
       Flush();
     } catch (const std::exception& e) {
       Fail(e.what());
@@ -131,6 +132,7 @@ class CoordinatorNode : internal::NodeBase {
     if (!all) {
       spdlog::warn("coordinator: no final counters from {}", Missing(internal::kStateFinal));
     }
+    journal_->Finish(coordinator_.log());
     WriteResults(seconds);
     counters_.written = start_writer_->written() + control_writer_->written();
     for (const Writer* w : TeamWriters()) counters_.written += w->written();
@@ -147,6 +149,29 @@ class CoordinatorNode : internal::NodeBase {
   std::array<const Writer*, 4> TeamWriters() const {
     return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),
             event_writer_.get()};
+  }
+
+  // the run from its start, or from the checkpoint the launcher chose (docs/FAULTS.md)
+  void StartOrResume() {
+    const std::uint32_t k = options_.resume_checkpoint;
+    if (k == 0) {
+      journal_ = std::make_unique<results::RunJournalWriter>(options_.run_dir,
+                                                             options_.experiment.env.kind, nullptr);
+      coordinator_.Start(&out_);
+      return;
+    }
+    const results::ResumePoint point =
+        results::FindResumePoint(options_.run_dir, protocol::kNumRobots);
+    if (point.at.record.index != k) {
+      throw std::runtime_error("coordinator: asked to resume from checkpoint " + std::to_string(k) +
+                               ", but the journal's newest complete one is " +
+                               std::to_string(point.at.record.index));
+    }
+    out_ = coordinator_.ResumeAt(k, point.reports);
+    journal_ = std::make_unique<results::RunJournalWriter>(options_.run_dir,
+                                                           options_.experiment.env.kind, &point);
+    spdlog::info("coordinator: resuming from checkpoint {} ({} rollouts, {} steps)", k,
+                 point.at.record.rollouts, point.at.record.steps_used);
   }
 
   void TellOthers(std::uint8_t kind) {
@@ -183,6 +208,7 @@ class CoordinatorNode : internal::NodeBase {
     }
     last_report_ = Clock::now();
     coordinator_.Handle(m, &out_);
+    journal_->Update(coordinator_.log());
     Flush();
   }
 
@@ -264,6 +290,7 @@ class CoordinatorNode : internal::NodeBase {
   std::vector<PeerKey> status_keys_;  // whose status each reader reads
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
   protocol::Outbox out_;
+  std::unique_ptr<results::RunJournalWriter> journal_;
   Clock::time_point last_report_ = Clock::now();
   std::string early_failure_;  // a failed status before the peers were checked
 };

@@ -36,6 +36,16 @@ struct DecisionRecord {
   bool complete = false;  ///< false when the budget ran out during the decision
 };
 
+/// A checkpoint: the run's state right after its marker (docs/FAULTS.md §Checkpoints).
+struct CheckpointRecord {
+  std::uint32_t index = 0;       ///< 1-based
+  std::uint32_t seq = 0;         ///< the marker's team seq
+  std::uint64_t rollouts = 0;    ///< rollouts logged before it
+  std::uint64_t decisions = 0;   ///< decisions begun before it
+  std::uint64_t steps_used = 0;  ///< budget used before it
+  std::uint64_t nominal_episodes = 0;
+};
+
 /// Everything the coordinator logged during a run (it is the central logger).
 struct RunLog {
   std::vector<RolloutRecord> rollouts;
@@ -47,9 +57,10 @@ struct RunLog {
   std::uint64_t nominal_episodes = 0;  ///< all nominal episodes run, truncated ones included
   std::uint64_t truncated_episodes = 0;
   std::uint64_t rounds = 0;
-  std::uint64_t perturbations = 0;      ///< random-perturbation events
-  std::uint64_t returns_broadcast = 0;  ///< scalar returns sent on the team channel
-  std::uint64_t team_messages = 0;
+  std::uint64_t perturbations = 0;            ///< random-perturbation events
+  std::uint64_t returns_broadcast = 0;        ///< scalar returns sent on the team channel
+  std::uint64_t team_messages = 0;            ///< the method's team messages (checkpoints apart)
+  std::vector<CheckpointRecord> checkpoints;  ///< markers sent (team messages, not the method's)
   std::array<std::uint64_t, protocol::kNumRobots> accepted_updates{};
 };
 

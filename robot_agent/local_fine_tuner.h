@@ -50,6 +50,10 @@ class LocalFineTuner {
   /// Resets the optimiser state (a new run).
   void ResetOptimizer();
   const nn::Adam& adam() const { return adam_; }
+  /// Restores a saved optimiser state (nn::Adam::SetState).
+  void SetOptimizerState(std::int64_t step, const Eigen::VectorXf& m, const Eigen::VectorXf& v) {
+    adam_.SetState(step, m, v);
+  }
 
  private:
   // forward pass of the recorded batch through g_phi and the policy MLP into x_ and y_

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace dcada::robot {
 
@@ -38,6 +39,16 @@ void ObsNormalizer::Normalize(float* x) const {
     // + 0.0F keeps the output canonical (no -0.0), as the transform expects
     x[k] = static_cast<float>(std::clamp(z, -kClip, kClip)) + 0.0F;
   }
+}
+
+void ObsNormalizer::SetState(std::int64_t count, const std::vector<double>& mean,
+                             const std::vector<double>& m2) {
+  if (count < 0 || mean.size() != mean_.size() || m2.size() != m2_.size()) {
+    throw std::invalid_argument("observation statistics of another size");
+  }
+  count_ = count;
+  mean_ = mean;
+  m2_ = m2;
 }
 
 }  // namespace dcada::robot

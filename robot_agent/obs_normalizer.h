@@ -28,6 +28,10 @@ class ObsNormalizer {
   const std::vector<double>& mean() const { return mean_; }
   /// Population variance of feature k (0 before two observations).
   double variance(int k) const;
+  /// The sums of squared deviations (Welford's M2), for snapshots.
+  const std::vector<double>& m2() const { return m2_; }
+  /// Restores saved statistics (sizes dim(), count >= 0; std::invalid_argument otherwise).
+  void SetState(std::int64_t count, const std::vector<double>& mean, const std::vector<double>& m2);
 
  private:
   std::int64_t count_ = 0;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/core/bytes.h"
 #include "common/nn/tanh_gaussian.h"
 #include "common/protocol/decision_rule.h"
 
@@ -411,6 +412,17 @@ void RobotAgent::Apply(const protocol::TeamEvent& msg, protocol::Outbox* /*out*/
       AddScaled(sigma_, scratch_noise_, &transform_.mutable_params());
       ++stats_.perturbations;
       return;
+    case protocol::EventKind::kCheckpoint:
+      // the coordinator sends it where nothing runs and no decision or gradient step is open
+      if (deciding_ || check_.open || gradient_rollout_ || crn_baseline_) {
+        throw std::runtime_error("robot " + std::to_string(config_.robot) + ": checkpoint " +
+                                 std::to_string(msg.round) +
+                                 " came while a decision or gradient step was open; stopping "
+                                 "the run");
+      }
+      ++stats_.checkpoints;
+      checkpoint_ = RobotCheckpoint{msg.round, Snapshot(msg.round)};
+      return;
     case protocol::EventKind::kRunEnd:
       in_run_ = false;
       ended_ = true;
@@ -446,6 +458,115 @@ void RobotAgent::ResetRun() {
   crn_baseline_.reset();
   return_sum_ = 0.0;
   return_count_ = 0;
+}
+
+namespace {
+
+constexpr std::uint64_t kSnapshotMagic = 0x3153524144414344ULL;  // "DCADARS1"
+
+void PutRng(core::ByteWriter& w, const core::Rng& rng) { w.Put(rng.state()); }
+core::Rng GetRng(core::ByteReader& r) {
+  core::Rng rng;
+  rng.set_state(r.Get<core::Rng::State>());
+  return rng;
+}
+
+}  // namespace
+
+std::string RobotAgent::Snapshot(std::uint32_t index) const {
+  core::ByteWriter w;
+  w.Put(kSnapshotMagic);
+  w.Put<std::int32_t>(config_.robot);
+  w.Put<std::uint64_t>(config_.run_seed);
+  w.Put<std::uint8_t>(static_cast<std::uint8_t>(config_.method.kind));
+  w.Put<std::int64_t>(transform_.num_params());
+  w.Put<std::uint32_t>(index);
+  // the team position: the marker is applied, the next message is next_seq_
+  w.Put<std::uint32_t>(next_seq_ + 1);
+  w.Put<std::uint8_t>(newest_announced_ ? 1 : 0);
+  w.Put<std::uint32_t>(newest_announced_.value_or(0));
+  const Eigen::VectorXf& phi = transform_.params();
+  w.PutArray(phi.data(), static_cast<std::size_t>(phi.size()));
+  w.Put<std::int64_t>(normalizer_.count());
+  w.PutVector(normalizer_.mean());
+  w.PutVector(normalizer_.m2());
+  w.Put<std::uint8_t>(tuner_ != nullptr ? 1 : 0);
+  if (tuner_ != nullptr) {
+    const nn::Adam& adam = tuner_->adam();
+    w.Put<std::int64_t>(adam.step_count());
+    w.PutArray(adam.first_moment().data(), static_cast<std::size_t>(adam.first_moment().size()));
+    w.PutArray(adam.second_moment().data(), static_cast<std::size_t>(adam.second_moment().size()));
+  }
+  PutRng(w, perturb_rng_);
+  PutRng(w, action_rng_);
+  w.Put<double>(return_sum_);
+  w.Put<std::int64_t>(return_count_);
+  w.Put(stats_);
+  return w.Finish();
+}
+
+std::optional<RobotCheckpoint> RobotAgent::TakeCheckpoint() {
+  std::optional<RobotCheckpoint> c = std::move(checkpoint_);
+  checkpoint_.reset();
+  return c;
+}
+
+void RobotAgent::Restore(std::string_view state, const std::string& what) {
+  core::ByteReader r(state, what);
+  if (r.Get<std::uint64_t>() != kSnapshotMagic) r.Fail("not a robot checkpoint");
+  const auto robot = r.Get<std::int32_t>();
+  const auto seed = r.Get<std::uint64_t>();
+  const auto kind = r.Get<std::uint8_t>();
+  const auto params = r.Get<std::int64_t>();
+  if (robot != config_.robot) r.Fail("a checkpoint of robot " + std::to_string(robot));
+  if (seed != config_.run_seed) r.Fail("a checkpoint of a run with seed " + std::to_string(seed));
+  if (kind != static_cast<std::uint8_t>(config_.method.kind)) {
+    r.Fail("a checkpoint of another method");
+  }
+  if (params != transform_.num_params()) {
+    r.Fail("a transform of " + std::to_string(params) + " parameters, this one has " +
+           std::to_string(transform_.num_params()));
+  }
+  ResetRun();
+  r.Get<std::uint32_t>();  // the checkpoint's index
+  next_seq_ = r.Get<std::uint32_t>();
+  const bool announced = r.Get<std::uint8_t>() != 0;
+  const auto newest = r.Get<std::uint32_t>();
+  if (announced) newest_announced_ = newest;
+  r.GetArray(transform_.mutable_params().data(), static_cast<std::size_t>(params));
+  const auto count = r.Get<std::int64_t>();
+  const auto dim = static_cast<std::size_t>(normalizer_.dim());
+  const std::vector<double> mean = r.GetVector<double>(dim);
+  const std::vector<double> m2 = r.GetVector<double>(dim);
+  try {
+    normalizer_.SetState(count, mean, m2);
+  } catch (const std::invalid_argument& e) {
+    r.Fail(e.what());
+  }
+  const bool tuned = r.Get<std::uint8_t>() != 0;
+  if (tuned != (tuner_ != nullptr)) r.Fail("a checkpoint of another method");
+  if (tuner_ != nullptr) {
+    const auto step = r.Get<std::int64_t>();
+    Eigen::VectorXf m(params), v(params);
+    r.GetArray(m.data(), static_cast<std::size_t>(params));
+    r.GetArray(v.data(), static_cast<std::size_t>(params));
+    try {
+      tuner_->SetOptimizerState(step, m, v);
+    } catch (const std::invalid_argument& e) {
+      r.Fail(e.what());
+    }
+  }
+  perturb_rng_ = GetRng(r);
+  action_rng_ = GetRng(r);
+  return_sum_ = r.Get<double>();
+  return_count_ = r.Get<std::int64_t>();
+  stats_ = r.Get<RobotStats>();
+  r.ExpectEnd();
+  in_run_ = true;
+  ended_ = false;
+  held_.clear();
+  deferred_.reset();
+  checkpoint_.reset();
 }
 
 void RobotAgent::KeepRunningTransform() {

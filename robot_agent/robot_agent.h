@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -39,7 +41,15 @@ struct RobotStats {
   std::uint64_t accepted_updates = 0;
   std::uint64_t perturbations = 0;
   std::uint64_t gradient_updates = 0;  ///< Adam steps applied
+  std::uint64_t checkpoints = 0;       ///< checkpoint markers applied
   std::uint64_t dropped() const;
+};
+
+/// A robot's state at a checkpoint (docs/FAULTS.md §Checkpoints): a binary record of its
+/// transform, statistics, optimiser, random streams, team position and counters.
+struct RobotCheckpoint {
+  std::uint32_t index = 0;  ///< the checkpoint (1-based)
+  std::string state;
 };
 
 /// One robot as a message-driven state machine (no I/O, no clock, no threads). It owns its copy
@@ -71,6 +81,15 @@ class RobotAgent {
   void Handle(const protocol::DecisionResult& msg, protocol::Outbox* out);
   void Handle(const protocol::TeamEvent& msg, protocol::Outbox* out);
 
+  /// The state recorded when the newest checkpoint marker was applied, once (the transport edge
+  /// makes it durable before it sends anything else, so no later work runs without it).
+  std::optional<RobotCheckpoint> TakeCheckpoint();
+  /// Continues a run from a state recorded at a checkpoint (instead of its RunStart): the team
+  /// messages after the marker follow; the world's steps are numbered from 0 again (a new
+  /// simulator). Throws std::runtime_error naming `what` when the record is damaged or of
+  /// another robot, run seed, method or transform size.
+  void Restore(std::string_view state, const std::string& what);
+
   int robot() const { return config_.robot; }
   /// The transform's current parameters phi_i.
   const Eigen::VectorXf& phi() const { return transform_.params(); }
@@ -94,6 +113,7 @@ class RobotAgent {
   void Apply(const protocol::TeamEvent& msg, protocol::Outbox* out);
 
   void ResetRun();
+  std::string Snapshot(std::uint32_t index) const;
   /// Acts on `obs`, or keeps it for later when a row's rollout is not yet announced (`retry`:
   /// it is the kept one, tried again).
   void Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out);
@@ -160,6 +180,8 @@ class RobotAgent {
   std::optional<double> crn_baseline_;
   double return_sum_ = 0.0;
   std::int64_t return_count_ = 0;
+
+  std::optional<RobotCheckpoint> checkpoint_;  // recorded, not yet taken
 
   // per-step scratch
   std::vector<float> input_;   // one row's observation, normalised

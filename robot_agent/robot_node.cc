@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "common/core/atomic_file.h"
+#include "common/core/journal_paths.h"
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy_source.h"
@@ -36,6 +38,14 @@ class RobotNode : internal::NodeBase {
       : NodeBase(options, Role::kRobot),
         policy_(LoadPolicy(options.experiment, options.robot)),
         agent_(RobotConfigOf(options), *policy_) {
+    if (options.resume_checkpoint > 0) {
+      // this robot's own state at the checkpoint, from its own journal (never from the team)
+      const std::filesystem::path file =
+          core::RobotCheckpointFile(options.run_dir, options.robot, options.resume_checkpoint);
+      agent_.Restore(core::ReadFileBytes(file), file.string());
+      spdlog::info("robot {}: resuming from checkpoint {} ({})", options.robot,
+                   options.resume_checkpoint, file.string());
+    }
     const dds_entity_t p = participant_.get();
     action_writer_ =
         MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, protocol::ActionTopic(options.robot)),
@@ -114,6 +124,10 @@ class RobotNode : internal::NodeBase {
   }
 
   void Flush() {
+    // a checkpoint's state is durable before anything this robot does after it is sent
+    if (std::optional<robot::RobotCheckpoint> c = agent_.TakeCheckpoint()) {
+      core::WriteRobotCheckpoint(options_.run_dir, options_.robot, c->index, c->state);
+    }
     for (const protocol::Message& msg : out_) {
       if (const auto* a = std::get_if<protocol::Action>(&msg)) {
         dcada_dds_Action w{};

@@ -29,12 +29,14 @@ struct ExperimentFlags {
 
 struct RunOptions {
   ExperimentFlags experiment;
-  std::string method;                   ///< overrides the experiment's method
-  std::string ablation;                 ///< overrides the method's ablation
-  std::optional<std::uint64_t> budget;  ///< joint environment steps
-  std::string checkpoint;               ///< overrides the experiment's checkpoint
-  std::optional<int> max_batch;         ///< overrides the experiment's max_batch
-  std::string out;                      ///< result directory
+  std::string method;                      ///< overrides the experiment's method
+  std::string ablation;                    ///< overrides the method's ablation
+  std::optional<std::uint64_t> budget;     ///< joint environment steps
+  std::string checkpoint;                  ///< overrides the experiment's checkpoint
+  std::optional<int> max_batch;            ///< overrides the experiment's max_batch
+  std::optional<int> checkpoint_episodes;  ///< overrides the experiment's checkpoint_episodes
+  std::string out;                         ///< result directory
+  std::string resume;  ///< continue the stopped run in this directory (docs/FAULTS.md)
   /// remove an earlier run's results from `out` first (else such a directory is refused)
   bool overwrite = false;
   double progress_seconds = 10.0;  ///< seconds between progress lines on stderr (0: none)
@@ -68,6 +70,10 @@ struct LaunchOptions {
   std::string security = kDefaultSecurity;
   /// a persistent security directory (dcada security init); empty: a fresh one per run
   std::string security_dir;
+  /// continue the stopped run in this directory from its journal (docs/FAULTS.md)
+  std::string resume;
+  /// restarts per process that dies by a signal; empty: the config's restarts_per_process
+  std::optional<int> max_restarts;
 };
 /// `dcada launch`: the distributed run of one experiment: writes DIR/experiment.pbtxt, starts
 /// dcada_sim_server, four dcada_robot_agent and dcada_coordinator (logs in DIR/logs/), and

@@ -41,6 +41,10 @@ void AddRunFlags(CLI::App& cmd, RunOptions* run, const std::string& config_flag)
                  "the most independent rollouts stepped side by side, 1..16 (1: one at a time); "
                  "results do not depend on it")
       ->check(WholeNumberIn(1, protocol::kMaxBatch));
+  cmd.add_option("--checkpoint-episodes", run->checkpoint_episodes,
+                 "a consistent point every this many nominal episodes (0: none), from which "
+                 "--resume and restarts continue; results do not depend on it")
+      ->check(WholeNumberIn(0, 1000000));
 }
 
 void AddOverwriteFlag(CLI::App& cmd, RunOptions* run) {
@@ -72,6 +76,7 @@ config::Overrides RunOptions::ToOverrides() const {
   if (budget) o.budget = *budget;
   if (!checkpoint.empty()) o.checkpoint = checkpoint;
   if (max_batch) o.max_batch = *max_batch;
+  if (checkpoint_episodes) o.checkpoint_episodes = *checkpoint_episodes;
   return o;
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -24,6 +25,7 @@
 #include "common/launch/stop_signals.h"
 #include "common/launch/supervise.h"
 #include "common/launch/supervisor.h"
+#include "common/results/journal.h"
 #include "common/sim/params.h"
 #include "common/wire/live_capture.h"
 
@@ -53,7 +55,8 @@ std::string Executable(const fs::path& dir, const std::string& name) {
 
 // the six processes of a run in start order: simulator, robots, coordinator (last)
 std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::path& run_dir,
-                                          int domain, const fs::path& security_dir) {
+                                          int domain, const fs::path& security_dir,
+                                          std::uint32_t resume_checkpoint) {
   const fs::path bin = BinDir(opts);
   const fs::path run = fs::absolute(run_dir);
   const auto spec = [&](const std::string& name, const std::string& exe) {
@@ -67,6 +70,9 @@ std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::p
               "--run-dir",
               run.string()};
     if (!security_dir.empty()) s.argv.insert(s.argv.end(), {"--security-dir", security_dir});
+    if (resume_checkpoint > 0) {
+      s.argv.insert(s.argv.end(), {"--resume-checkpoint", std::to_string(resume_checkpoint)});
+    }
     s.log_path = run / "logs" / (name + ".log");
     return s;
   };
@@ -113,10 +119,11 @@ Json ProcessJson(const launch::ChildResult& r, const fs::path& run) {
 }
 
 void WriteProcessesJson(const fs::path& run, const launch::Supervisor& sup, int domain,
-                        const std::string& security, const launch::Outcome& outcome,
-                        const std::string& message, double wall_s) {
+                        const std::string& security, const std::string& outcome,
+                        const std::string& message, double wall_s, int restarts) {
   Json j;
-  j["outcome"] = launch::OutcomeName(outcome.kind);
+  j["outcome"] = outcome;
+  j["restarts"] = restarts;
   j["message"] = message;
   j["domain"] = domain;
   j["security"] = security;
@@ -182,6 +189,40 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
   return choice.domain;
 }
 
+// a death by a signal the launcher did not send (kill -9, a crash): the run restarts from its
+// newest checkpoint; an error exit (a failed check, a hostile sender) does not
+bool DiedBySignal(const launch::ChildResult& r) {
+  return r.state == launch::ChildState::kSignaled && !r.stopped;
+}
+
+std::int64_t UnixMillis() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// the experiment flags that --resume does not take (it continues the recorded experiment)
+void RefuseExperimentFlags(const LaunchOptions& opts) {
+  const RunOptions& r = opts.run;
+  const ExperimentFlags& e = r.experiment;
+  const bool any = !e.config_file.empty() || !e.env.empty() || !e.level.empty() ||
+                   !e.stress.empty() || e.seed || !r.method.empty() || !r.ablation.empty() ||
+                   r.budget || !r.checkpoint.empty() || r.max_batch || r.checkpoint_episodes ||
+                   !opts.transport.empty() || !opts.world_qos.empty() || !opts.team_qos.empty() ||
+                   !opts.logger_qos.empty() || opts.action_timeout_ms || r.overwrite ||
+                   opts.omit_robot;
+  if (any) {
+    throw std::invalid_argument(
+        "--resume continues the experiment recorded in " +
+        (fs::path(opts.resume) / "experiment.pbtxt").string() +
+        "; drop the experiment, transport and --overwrite flags (or start a new run with --out)");
+  }
+  if (!r.out.empty() && fs::path(r.out) != fs::path(opts.resume)) {
+    throw std::invalid_argument("--out " + r.out + " and --resume " + opts.resume +
+                                " name different directories; give --resume alone");
+  }
+}
+
 }  // namespace
 
 config::Overrides LaunchOverrides(const LaunchOptions& opts) {
@@ -201,7 +242,16 @@ Subcommand RegisterLaunch(CLI::App& app) {
       "the distributed run: simulator, four robot agents and coordinator as processes over "
       "Cyclone DDS; writes the same results as run plus processes.json");
   AddRunFlags(*cmd, &opts->run);
-  cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/)")->required();
+  cmd->add_option("--out", opts->run.out, "run directory (results, logs/, proc/, journal/)");
+  cmd->add_option("--resume", opts->resume,
+                  "continue the stopped run in DIR (Ctrl-C, a killed launcher, a reboot) from "
+                  "the newest checkpoint of its journal; it ends identical to an undisturbed "
+                  "run (docs/FAULTS.md)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--max-restarts", opts->max_restarts,
+                  "restarts of the run from its newest checkpoint per process that dies by a "
+                  "signal (default: the config's transport.restarts_per_process, 3; 0: none)")
+      ->check(WholeNumberIn(0, 1000));
   AddOverwriteFlag(*cmd, &opts->run);
   const auto join = [](const std::vector<std::string>& names) {
     std::string text;
@@ -254,7 +304,11 @@ Subcommand RegisterLaunch(CLI::App& app) {
 
 int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (opts.run.out.empty()) throw std::invalid_argument("--out: a result directory is required");
+  const bool resume = !opts.resume.empty();
+  if (resume) RefuseExperimentFlags(opts);
+  if (!resume && opts.run.out.empty()) {
+    throw std::invalid_argument("--out: a result directory is required (or --resume DIR)");
+  }
   if (opts.domain && (*opts.domain < 0 || *opts.domain > launch::kMaxDomainId)) {
     throw std::invalid_argument("--domain: " + std::to_string(*opts.domain) +
                                 " is out of range; allowed 0.." +
@@ -266,24 +320,35 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   if (opts.timeout_s < 0) throw std::invalid_argument("--timeout: must not be negative");
 
   // everything that can be wrong with the config is reported before any process starts
+  const fs::path recorded = fs::path(opts.resume) / "experiment.pbtxt";
+  if (resume && !fs::exists(recorded)) {
+    throw std::invalid_argument("--resume " + opts.resume + ": " + recorded.string() +
+                                " is missing: not the directory of a dcada launch");
+  }
   const config::Experiment exp =
-      config::LoadExperiment(opts.run.experiment.ConfigPath(), LaunchOverrides(opts));
+      resume ? config::LoadExperiment(recorded, {})
+             : config::LoadExperiment(opts.run.experiment.ConfigPath(), LaunchOverrides(opts));
   // (the checkpoint is loaded to check it, then dropped: each robot loads its own copy)
   const std::string policy_source =
       ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.run.checkpoint.empty()).description;
-  const fs::path run = opts.run.out;
+  const fs::path run = resume ? fs::path(opts.resume) : fs::path(opts.run.out);
+  if (resume && fs::exists(run / "summary.json")) {
+    spdlog::info("launch: {} is a finished run; nothing to resume", run.string());
+    std::ifstream summary(run / "summary.json");
+    out << Json::parse(summary).dump() << "\n";
+    return 0;
+  }
   launch::DomainLock domain_lock;
   const int domain = ChooseDomainId(opts, &domain_lock);
   // the run directory is this run's until it ends: refused when it holds an earlier run's
-  // results (unless --overwrite) or another run holds it
-  const launch::RunDirClaim claim(run, opts.run.overwrite);
+  // results (unless --overwrite or --resume) or another run holds it
+  const launch::RunDirClaim claim(run, opts.run.overwrite, resume ? "--resume" : "--out", resume);
   // DDS Security: a fresh PKI for this run (or the user's, checked) before anything starts
   const fs::path security_dir = PrepareSecurity(opts.security, opts.security_dir, run, domain);
   if (!security_dir.empty()) {
     spdlog::info("launch: DDS Security '{}' with the identities in {}", opts.security,
                  security_dir.string());
   }
-  const std::vector<launch::ChildSpec> specs = ChildSpecs(opts, run, domain, security_dir);
   if (opts.omit_robot) {
     spdlog::info("launch: robot{} is not started (--omit-robot)", *opts.omit_robot);
   }
@@ -296,31 +361,90 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
                  (run / "capture.pcap").string());
   }
   MakeRunSubdirs(run);
-  core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
+  if (!resume) core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
   spdlog::info(
       "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "
       "processes on domain {} -> {}",
       sim::EnvName(exp.env.kind), exp.level, config::MethodName(exp.method.kind),
       exp.method.ablation, exp.stress.name, exp.seed, exp.budget, policy_source,
-      exp.transport.profile, specs.size(), domain, run.string());
+      exp.transport.profile, opts.omit_robot ? 5 : 6, domain, run.string());
 
-  // start and supervise; Ctrl-C and SIGTERM stop the children in order
+  // start and supervise; Ctrl-C and SIGTERM stop the children in order. A process that dies
+  // by a signal restarts the run from its newest checkpoint (docs/FAULTS.md §Restart)
   const launch::StopSignals signals;
-  launch::Supervisor sup;
-  for (const launch::ChildSpec& spec : specs) {
-    const std::size_t i = sup.Start(spec);
-    spdlog::info("launch: started {} (pid {}), log {}", spec.name, sup.result(i).pid,
-                 spec.log_path.string());
+  const int max_restarts = opts.max_restarts.value_or(exp.transport.restarts_per_process);
+  std::map<std::string, int> restarts_of;
+  int restarts = 0;
+  std::uint32_t checkpoint = 0;
+  if (resume) {
+    const results::ResumePoint point = results::FindResumePoint(run, kRobots);
+    checkpoint = point.at.record.index;
+    spdlog::info("launch: resuming {} from checkpoint {} ({} of {} steps; {} steps to redo)",
+                 run.string(), checkpoint, point.at.record.steps_used, exp.budget,
+                 point.steps_after);
   }
+  std::unique_ptr<launch::Supervisor> team;  // one per attempt
   launch::SupervisePolicy policy;
-  policy.primary = specs.size() - 1;
-  if (opts.timeout_s > 0) {
-    constexpr double kLongest = 1e9;  // seconds: "none" in practice, and no overflow
-    policy.timeout = std::chrono::milliseconds(
-        static_cast<std::int64_t>(std::min(opts.timeout_s, kLongest) * 1000));
+  launch::Outcome outcome;
+  for (;;) {
+    const std::vector<launch::ChildSpec> specs =
+        ChildSpecs(opts, run, domain, security_dir, checkpoint);
+    team = std::make_unique<launch::Supervisor>();
+    launch::Supervisor& sup = *team;
+    for (const launch::ChildSpec& spec : specs) {
+      const std::size_t i = sup.Start(spec);
+      spdlog::info("launch: started {} (pid {}), log {}", spec.name, sup.result(i).pid,
+                   spec.log_path.string());
+    }
+    // (a launcher killed from here on leaves this file saying "running", with the pids)
+    WriteProcessesJson(run, sup, domain, opts.security, "running", "", 0.0, restarts);
+    policy = launch::SupervisePolicy();
+    policy.primary = specs.size() - 1;
+    if (opts.timeout_s > 0) {
+      constexpr double kLongest = 1e9;  // seconds: "none" in practice, and no overflow
+      policy.timeout = std::chrono::milliseconds(
+          static_cast<std::int64_t>(std::min(opts.timeout_s, kLongest) * 1000));
+    }
+    policy.stop_requested = [] { return launch::StopSignals::Received(); };
+    policy.end_at_once = [&](const launch::ChildResult& r) {
+      return DiedBySignal(r) && restarts_of[r.name] < max_restarts;
+    };
+    outcome = launch::Supervise(&sup, policy);
+    if (outcome.kind != launch::Outcome::Kind::kChildFailed || outcome.children.empty()) break;
+    const launch::ChildResult& dead = sup.result(outcome.children.front());
+    if (!DiedBySignal(dead) || restarts_of[dead.name] >= max_restarts ||
+        launch::StopSignals::Received() != 0) {
+      break;
+    }
+    // the whole team continues from the newest checkpoint every process recorded
+    const std::int64_t detected = dead.reaped_unix_ms;
+    ++restarts_of[dead.name];
+    ++restarts;
+    const results::ResumePoint point = results::FindResumePoint(run, kRobots);
+    checkpoint = point.at.record.index;
+    Json r;
+    r["restart"] = restarts;
+    r["process"] = dead.name;
+    r["pid"] = dead.pid;
+    r["signal"] = launch::SignalName(dead.term_signal);
+    r["detected_unix_ms"] = detected;
+    r["restarted_unix_ms"] = UnixMillis();  // the others stopped; the new team starts now
+    r["resumed_from_checkpoint"] = checkpoint;
+    r["steps_at_checkpoint"] = point.at.record.steps_used;
+    r["rollouts_redone"] = point.reports_after;
+    r["steps_redone"] = point.steps_after;
+    {
+      std::ofstream log(run / "restarts.jsonl", std::ios::app);
+      log << r.dump() << "\n";
+    }
+    spdlog::warn(
+        "launch: {} (pid {}) died by {}; restart {} of at most {} for it: the run continues "
+        "from checkpoint {} ({} steps; {} steps of {} rollouts redone)",
+        dead.name, dead.pid, launch::SignalName(dead.term_signal), restarts_of[dead.name],
+        max_restarts, checkpoint, point.at.record.steps_used, point.steps_after,
+        point.reports_after);
   }
-  policy.stop_requested = [] { return launch::StopSignals::Received(); };
-  const launch::Outcome outcome = launch::Supervise(&sup, policy);
+  const launch::Supervisor& sup = *team;
   if (capture) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last packets
     spdlog::info("launch: captured {} frames", capture->Stop());
@@ -335,7 +459,8 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  WriteProcessesJson(run, sup, domain, opts.security, outcome, message, wall_s);
+  WriteProcessesJson(run, sup, domain, opts.security, launch::OutcomeName(outcome.kind), message,
+                     wall_s, restarts);
   LogProcessTable(sup);
   if (!summary_ok) {
     spdlog::error("launch: failed: {}", message);

@@ -34,6 +34,7 @@ schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   if (o.budget) c.set_budget(*o.budget);
   if (o.checkpoint) c.set_checkpoint(*o.checkpoint);
   if (o.max_batch) c.set_max_batch(*o.max_batch);
+  if (o.checkpoint_episodes) c.set_checkpoint_episodes(*o.checkpoint_episodes);
   if (o.transport) c.mutable_transport()->set_profile(*o.transport);
   if (o.world_qos) c.mutable_transport()->set_world_qos(*o.world_qos);
   if (o.team_qos) c.mutable_transport()->set_team_qos(*o.team_qos);
@@ -164,6 +165,7 @@ Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides
   e.env = ResolveEnv(top, merged, kind);
   e.transport = internal::ResolveTransport(exp.Child("transport"));
   e.max_batch = static_cast<int>(exp.Int("max_batch", {1, kMaxBatch}));
+  e.checkpoint_episodes = static_cast<int>(exp.Int("checkpoint_episodes", {0, 1000000}));
   return e;
 }
 
@@ -198,6 +200,7 @@ std::string ExperimentToText(const Experiment& experiment) {
   *c.mutable_stress_params() = internal::StressMagnitudesToProto(experiment.stress);
   *c.mutable_transport() = internal::TransportToProto(experiment.transport);
   c.set_max_batch(experiment.max_batch);
+  c.set_checkpoint_episodes(experiment.checkpoint_episodes);
   std::string text;
   google::protobuf::TextFormat::PrintToString(c, &text);
   return "# resolved experiment (dcada.schema.ExperimentConfig)\n" + text;

@@ -32,12 +32,15 @@ struct Experiment {
   /// The most independent rollouts stepped side by side (both runtimes); the results do not
   /// depend on it (docs/PERFORMANCE.md §Batched rollouts).
   int max_batch = 1;
+  /// A consistent point every this many nominal episodes (0: none), from which a run can be
+  /// resumed or restarted (docs/FAULTS.md §Checkpoints); the results do not depend on it.
+  int checkpoint_episodes = 0;
   bool operator==(const Experiment&) const = default;
 };
 
 /// What command-line flags set; each given value wins over the config files. Errors in these
 /// values name the flag: --env, --level, --stress, --method, --ablation, --seed, --budget,
-/// --checkpoint, --max-batch.
+/// --checkpoint, --max-batch, --checkpoint-episodes.
 struct Overrides {
   std::optional<std::string> env;
   std::optional<std::string> level;
@@ -48,6 +51,7 @@ struct Overrides {
   std::optional<std::uint64_t> budget;
   std::optional<std::string> checkpoint;
   std::optional<int> max_batch;
+  std::optional<int> checkpoint_episodes;
   // transport (--transport, --qos, --team-qos, --logger-qos, --action-timeout-ms)
   std::optional<std::string> transport;
   std::optional<std::string> world_qos;

@@ -141,6 +141,7 @@ TransportParams ResolveTransport(const Checker& c) {
   t.stall_timeout_s = c.Real("stall_timeout_s", R::LeftOpen(0.0, 86400.0));
   t.liveliness_lease_s = c.Real("liveliness_lease_s", R::Closed(0.05, 3600.0));
   t.hang_timeout_s = c.Real("hang_timeout_s", R::Closed(0.0, 86400.0));
+  t.restarts_per_process = static_cast<int>(c.Int("restarts_per_process", {0, 1000}));
   if (t.action_timeout_ms / 1000.0 >= t.robot_timeout_s) {
     c.Fail("action_timeout_ms", "must be below robot_timeout_s");
   }
@@ -160,6 +161,7 @@ schema::TransportConfig TransportToProto(const TransportParams& t) {
   p.set_stall_timeout_s(t.stall_timeout_s);
   p.set_liveliness_lease_s(t.liveliness_lease_s);
   p.set_hang_timeout_s(t.hang_timeout_s);
+  p.set_restarts_per_process(t.restarts_per_process);
   return p;
 }
 

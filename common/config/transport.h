@@ -42,6 +42,9 @@ struct TransportParams {
   /// A process lost for this much longer fails the run, naming it (a process that is merely
   /// slow comes back before).
   double hang_timeout_s = 8;
+  /// dcada launch restarts the run from its newest checkpoint after a process dies by a signal,
+  /// at most this many times per process (docs/FAULTS.md §Restart)
+  int restarts_per_process = 3;
   bool operator==(const TransportParams&) const = default;
 };
 

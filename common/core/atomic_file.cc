@@ -1,4 +1,5 @@
 #include "common/core/atomic_file.h"
+#include "common/core/journal_paths.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -62,6 +63,35 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
     std::error_code ignored;
     fs::remove(tmp, ignored);
     Fail(path, "cannot replace: " + ec.message());
+  }
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) Fail(path, "cannot read: " + Errno());
+  std::string content;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string reason = Errno();
+      ::close(fd);
+      Fail(path, "cannot read: " + reason);
+    }
+    if (n == 0) break;
+    content.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return content;
+}
+
+void WriteRobotCheckpoint(const std::filesystem::path& run_dir, int robot, std::uint32_t checkpoint,
+                          std::string_view state) {
+  WriteFileAtomic(RobotCheckpointFile(run_dir, robot, checkpoint), state);
+  if (checkpoint > 2) {
+    std::error_code ec;
+    std::filesystem::remove(RobotCheckpointFile(run_dir, robot, checkpoint - 2), ec);
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace dcada::core {
@@ -11,5 +12,8 @@ namespace dcada::core {
 /// (0600 for a private key: never readable by others, not even for a moment).
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view content,
                      unsigned mode = 0644);
+
+/// The whole content of `path`; throws std::runtime_error naming it when it cannot be read.
+std::string ReadFileBytes(const std::filesystem::path& path);
 
 }  // namespace dcada::core

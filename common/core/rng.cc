@@ -28,6 +28,20 @@ std::uint64_t Rng::NextU64() {
   return result;
 }
 
+Rng::State Rng::state() const {
+  State st{};
+  for (int k = 0; k < 4; ++k) st.s[k] = s_[k];
+  st.cached_normal = cached_normal_;
+  st.has_cached = has_cached_ ? 1 : 0;
+  return st;
+}
+
+void Rng::set_state(const State& st) {
+  for (int k = 0; k < 4; ++k) s_[k] = st.s[k];
+  cached_normal_ = st.cached_normal;
+  has_cached_ = st.has_cached != 0;
+}
+
 double Rng::Uniform() { return static_cast<double>(NextU64() >> 11U) * 0x1.0p-53; }
 
 std::uint64_t Rng::Below(std::uint64_t n) {

@@ -62,6 +62,15 @@ class Rng {
 
   bool operator==(const Rng&) const = default;
 
+  /// The generator's whole state (for snapshots): four words, the cached normal and its flag.
+  struct State {
+    std::uint64_t s[4];
+    double cached_normal;
+    std::uint64_t has_cached;
+  };
+  State state() const;
+  void set_state(const State& state);
+
  private:
   std::uint64_t s_[4] = {};
   double cached_normal_ = 0.0;

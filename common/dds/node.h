@@ -24,6 +24,8 @@ struct NodeOptions {
   /// DDS Security: the run's security directory (docs/SECURITY.md); empty: no security
   std::filesystem::path security_dir;
   std::string command_line;
+  /// a restarted or resumed run: continue from this checkpoint of run_dir's journal (0: start)
+  std::uint32_t resume_checkpoint = 0;
 };
 
 /// What a node's writers of one topic sent (docs/WIRE.md, "Application counts").

@@ -78,6 +78,10 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
                  "DDS Security: the directory of the run's identities, governance and "
                  "permissions (dcada security init; docs/SECURITY.md); none: no security")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--resume-checkpoint", options.resume_checkpoint,
+                 "continue the run of --run-dir from this checkpoint of its journal (0: from the "
+                 "start; the launcher chooses it, docs/FAULTS.md)")
+      ->check(CLI::Range(0U, 1000000000U));
   app.add_option("--log-level", log_level, "stderr log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   // --help exits 0; a usage error exits 2 (the documented status)

@@ -222,7 +222,7 @@ bool FromWire(const dcada_dds_TeamEvent& w, protocol::TeamEvent* m) {
   m->robot = w.robot;
   m->round = w.round;
   m->count = w.count;
-  return EnumFromWire(w.kind, protocol::EventKind::kRunEnd, &m->kind);
+  return EnumFromWire(w.kind, protocol::EventKind::kCheckpoint, &m->kind);
 }
 
 bool FromWire(const dcada_dds_RolloutReport& w, protocol::RolloutReport* m) {

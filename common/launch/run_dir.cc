@@ -28,11 +28,17 @@ std::vector<std::string> StaleRunEntries(const fs::path& dir) {
   return found;
 }
 
-RunDirClaim::RunDirClaim(const fs::path& dir, bool overwrite, const std::string& flag) : dir_(dir) {
+RunDirClaim::RunDirClaim(const fs::path& dir, bool overwrite, const std::string& flag, bool resume)
+    : dir_(dir) {
   const fs::path file = dir / kRunDirLockFile;
   // refusals first, so that a refused run changes nothing
   if (FileLock::HeldElsewhere(file)) InUse(dir, flag);
-  const std::vector<std::string> stale = StaleRunEntries(dir);
+  if (resume && !fs::is_directory(dir / "journal")) {
+    throw std::invalid_argument(flag + " " + dir.string() +
+                                ": holds no run journal (journal/), so there is nothing to "
+                                "resume; start the run with --out instead");
+  }
+  const std::vector<std::string> stale = resume ? std::vector<std::string>{} : StaleRunEntries(dir);
   if (!stale.empty() && !overwrite) {
     std::string names;
     for (const std::string& n : stale) {

@@ -13,8 +13,9 @@ namespace dcada::launch {
 /// make the directory taken unless they are overwritten (docs/DISTRIBUTED.md §The run
 /// directory).
 inline constexpr std::string_view kRunDirEntries[] = {
-    "summary.json", "episodes.jsonl", "metadata.json", "processes.json", "experiment.pbtxt", "proc",
-    "logs",         "capture.pcap",   "wire.json",     "wire.md",        "security"};
+    "summary.json", "episodes.jsonl", "metadata.json", "processes.json", "experiment.pbtxt",
+    "proc",         "logs",           "capture.pcap",  "wire.json",      "wire.md",
+    "security",     "journal",        "restarts.jsonl"};
 
 /// The lock file of a run directory (a FileLock: the holder's pid).
 inline constexpr std::string_view kRunDirLockFile = ".lock";
@@ -27,10 +28,11 @@ std::vector<std::string> StaleRunEntries(const std::filesystem::path& dir);
 /// when another process holds the lock (and its pid, when known) or when the directory holds an
 /// earlier run's results and `overwrite` is false; nothing in the directory is written or
 /// removed then. With `overwrite`, every entry of kRunDirEntries is removed once the lock is
-/// held.
+/// held. With `resume` the directory must hold a run's journal, which is kept (--resume).
 class RunDirClaim {
  public:
-  RunDirClaim(const std::filesystem::path& dir, bool overwrite, const std::string& flag = "--out");
+  RunDirClaim(const std::filesystem::path& dir, bool overwrite, const std::string& flag = "--out",
+              bool resume = false);
   const std::filesystem::path& dir() const { return dir_; }
 
  private:

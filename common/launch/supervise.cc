@@ -50,6 +50,9 @@ Outcome Supervise(Supervisor* supervisor, const SupervisePolicy& policy) {
       }
     }
     if (!outcome.children.empty()) {
+      if (policy.end_at_once && policy.end_at_once(supervisor->result(outcome.children.front()))) {
+        return stop(Outcome::Kind::kChildFailed);
+      }
       if (!settle_deadline) settle_deadline = Clock::now() + policy.failure_settle;
       if (supervisor->running() == 0 || Clock::now() >= *settle_deadline) {
         return stop(Outcome::Kind::kChildFailed);

@@ -25,6 +25,9 @@ struct SupervisePolicy {
   std::optional<std::chrono::milliseconds> timeout;  ///< the whole run; none when empty
   /// polled every interval: a signal number when the run is to be stopped, else 0
   std::function<int()> stop_requested;
+  /// a child that fails first and for which this is true ends the run at once, without the
+  /// failure settle time (the launcher restarts the run after a death by a signal)
+  std::function<bool(const ChildResult&)> end_at_once;
 };
 
 /// How a supervised run ended.

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,8 +31,9 @@ struct ChildResult {
   bool killed = false;   ///< the supervisor sent it SIGKILL
   double user_cpu_s = 0;
   double system_cpu_s = 0;
-  double max_rss_mib = 0;  ///< ru_maxrss
-  double wall_s = 0;       ///< from start to reaping
+  double max_rss_mib = 0;           ///< ru_maxrss
+  double wall_s = 0;                ///< from start to reaping
+  std::int64_t reaped_unix_ms = 0;  ///< when it was reaped (system clock, ms since the epoch)
 
   bool running() const { return state == ChildState::kRunning; }
   /// exited by itself with status 0

@@ -44,6 +44,9 @@ enum class EventKind : std::uint8_t {
   kDecisionStart = 1,  ///< robot `robot` draws `count` candidate perturbations for `round`
   kPerturb = 2,        ///< random perturbation: every robot adds sigma * N(0, I) to its phi
   kRunEnd = 3,         ///< the budget is spent; nothing follows
+  /// a consistent point of the run (docs/FAULTS.md §Checkpoints): nothing runs, no decision is
+  /// open; every robot records its state as it is after this message (checkpoint `round`)
+  kCheckpoint = 4,
 };
 
 // ---------------------------------------------------------------------------------------------

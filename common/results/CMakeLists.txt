@@ -1,6 +1,6 @@
 # the result files of a run (dcada::results), below both runtimes: the in-process run and the
 # coordinator's DDS node
-add_library(dcada_results results.cc)
+add_library(dcada_results results.cc journal.cc)
 add_library(dcada::results ALIAS dcada_results)
 target_link_libraries(dcada_results
   PUBLIC dcada::coordinator_lib dcada::config dcada::protocol

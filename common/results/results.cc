@@ -185,6 +185,7 @@ RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   s.perturbations = log.perturbations;
   s.eval_seeds = exp.method.eval_seeds;
   s.team_messages = log.team_messages;
+  s.checkpoints = log.checkpoints.size();
   s.task_metric = TaskMetricName(exp.env.kind);
 
   // nominal means over the episodes that were not cut by the budget
@@ -259,6 +260,7 @@ std::string SummaryJson(const RunSummary& s) {
   j["eval_seeds"] = s.eval_seeds;
   j["short_rollout_steps"] = s.short_rollout_steps;
   j["team_messages"] = s.team_messages;
+  j["checkpoints"] = s.checkpoints;
   j["dropped_messages"] = {{"simulator", s.dropped_simulator},
                            {"robots", s.dropped_robots},
                            {"coordinator", s.dropped_coordinator}};
@@ -284,6 +286,14 @@ std::string EpisodesJsonl(sim::EnvKind kind, const coord::RunLog& log) {
     }
   }
   return out;
+}
+
+std::string RolloutLineText(sim::EnvKind kind, const coord::RolloutRecord& record) {
+  return RolloutLine(kind, record).dump().append("\n");
+}
+
+std::string DecisionLineText(std::size_t index, const coord::DecisionRecord& decision) {
+  return DecisionLine(index, decision).dump().append("\n");
 }
 
 std::string MetadataJson(const config::Experiment& exp, const RunInfo& info) {

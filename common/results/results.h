@@ -48,6 +48,7 @@ struct RunSummary {
   int eval_seeds = 0;
   int short_rollout_steps = 0;
   std::uint64_t team_messages = 0;
+  std::uint64_t checkpoints = 0;  ///< checkpoint markers (team samples, not the method's)
   std::uint64_t dropped_simulator = 0, dropped_robots = 0, dropped_coordinator = 0;
   std::string task_metric;                 ///< delivered, rescued or coverage
   std::vector<double> task_metric_values;  ///< per counted nominal episode
@@ -89,6 +90,10 @@ std::string SummaryJson(const RunSummary& summary);
 /// and gradient rollouts, each with a `purpose`) and one `decision` line after each decision's
 /// last rollout. Deterministic: no wall-clock field.
 std::string EpisodesJsonl(sim::EnvKind kind, const coord::RunLog& log);
+
+/// One line of episodes.jsonl (with its newline): rollout k of the log, or decision `index`.
+std::string RolloutLineText(sim::EnvKind kind, const coord::RolloutRecord& record);
+std::string DecisionLineText(std::size_t index, const coord::DecisionRecord& decision);
 
 /// metadata.json: time, host, platform, compiler, library versions, git revision, the command
 /// line, the policy source and the full resolved config.

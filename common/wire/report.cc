@@ -71,7 +71,9 @@ RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
   RunCounts c;
   if (const auto s = ReadJson(run_dir / "summary.json")) {
     c.scalar_feedback_bytes = GetU64(*s, "scalar_feedback_bytes");
+    // the team samples the run wrote: the method's messages and the checkpoint markers
     c.team_messages = GetU64(*s, "team_messages");
+    if (c.team_messages) *c.team_messages += GetU64(*s, "checkpoints").value_or(0);
     c.rollouts = GetU64(*s, "rollouts");
     c.steps = GetU64(*s, "steps_used");
   }

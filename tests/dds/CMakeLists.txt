@@ -12,3 +12,8 @@ add_dependencies(dds_stop_test dcada dcada_sim_server dcada_robot_agent dcada_co
 dcada_add_test(dds_fault_test LABEL fault TIMEOUT 300 SOURCES fault_test.cc
                LIBS dcada::launch nlohmann_json::nlohmann_json)
 add_dependencies(dds_fault_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# dead processes: kill -9 of each process (restarted from a checkpoint) and of the launcher
+# (--resume); every run ends identical to the undisturbed one
+dcada_add_test(dds_restart_test LABEL fault TIMEOUT 600 SOURCES restart_test.cc
+               LIBS dcada::launch nlohmann_json::nlohmann_json)
+add_dependencies(dds_restart_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)

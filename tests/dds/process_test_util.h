@@ -87,6 +87,7 @@ class Child {
     return r.state == launch::ChildState::kExited ? r.exit_code : -1;
   }
   std::string log() const { return ReadFile(log_); }
+  pid_t pid() const { return sup_.result(index_).pid; }
 
  private:
   launch::Supervisor sup_;

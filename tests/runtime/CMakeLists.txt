@@ -13,3 +13,5 @@ dcada_add_test(runtime_run_command_test LABEL integration SOURCES run_command_te
 if(NOT DCADA_SANITIZE)
   dcada_add_test(runtime_bus_alloc_test LABEL unit SOURCES bus_alloc_test.cc LIBS dcada::runtime)
 endif()
+dcada_add_test(runtime_resume_test LABEL integration SOURCES resume_test.cc
+               LIBS dcada::runtime nlohmann_json::nlohmann_json)

@@ -52,9 +52,11 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
   ASSERT_TRUE(fs::exists(dir / "capture.pcap"));
   const auto wire = ReadJson(dir / "wire.json");
   const auto summary = ReadJson(dir / "summary.json");
-  EXPECT_EQ(wire["team"]["samples_on_wire"], summary["team_messages"]);
-  EXPECT_GE(wire["channels"]["team"]["total"]["data"].get<std::uint64_t>(),
-            summary["team_messages"].get<std::uint64_t>());
+  // the method's team messages and the checkpoint markers
+  const std::uint64_t team =
+      summary["team_messages"].get<std::uint64_t>() + summary["checkpoints"].get<std::uint64_t>();
+  EXPECT_EQ(wire["team"]["samples_on_wire"].get<std::uint64_t>(), team);
+  EXPECT_GE(wire["channels"]["team"]["total"]["data"].get<std::uint64_t>(), team);
   // one observation sample per robot and batch step
   const auto sim = ReadJson(dir / "proc" / "sim_server.json");
   EXPECT_EQ(sim["counters"]["steps"], summary["steps_used"]);
@@ -76,7 +78,7 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
     ++compared;
   }
   EXPECT_EQ(compared, 4 + 4 + 1 + 4);  // observations x4, actions x4, rollout start, team x4
-  EXPECT_EQ(wire["channels"]["team"]["application"]["samples_written"], summary["team_messages"]);
+  EXPECT_EQ(wire["channels"]["team"]["application"]["samples_written"].get<std::uint64_t>(), team);
   fs::remove_all(dir);
 }
 
