@@ -322,7 +322,7 @@ LoadedCheckpoint LoadCheckpoint(const fs::path& file, sim::EnvKind expected_env)
   for (const schema::Tensor& t : c.value()) value.push_back(TensorFromProto(file, t));
   try {
     return LoadedCheckpoint{nn::Policy::FromTensors(arch, policy_tensors), MetaFromProto(c),
-                            std::move(value)};
+                            std::move(value), c.content_sha256()};
   } catch (const std::invalid_argument& e) {
     Fail(file, std::string("policy does not match its architecture: ") + e.what());
   }

@@ -56,6 +56,7 @@ struct LoadedCheckpoint {
   nn::Policy policy;
   CheckpointMeta meta;
   std::vector<nn::NamedTensor> value;  ///< empty if none was saved
+  std::string content_sha256;          ///< the verified content hash (64 lowercase hex digits)
 };
 
 /// Reads a checkpoint and verifies its format, that every weight is finite, its content hash

@@ -55,6 +55,7 @@ PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
   config::LoadedCheckpoint loaded = config::LoadCheckpoint(*path, env);
   src.policy = std::make_unique<nn::Policy>(std::move(loaded.policy));
   src.description = DescribePolicy(path, exp.seed);
+  src.content_sha256 = loaded.content_sha256;
   return src;
 }
 

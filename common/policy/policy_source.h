@@ -14,6 +14,7 @@ namespace dcada::policy {
 struct PolicySource {
   std::unique_ptr<nn::Policy> policy;  ///< null for the zero-action reference
   std::string description;             ///< e.g. "checkpoint /path/checkpoints/mapping.pb"
+  std::string content_sha256;          ///< the checkpoint's content hash; empty without one
 };
 
 /// Which policy to run besides the experiment's checkpoint.
