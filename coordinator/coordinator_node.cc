@@ -9,6 +9,7 @@
 #include <map>
 #include <utility>
 
+#include "common/config/checkpoint.h"
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy_source.h"
@@ -22,9 +23,16 @@ namespace {
 using Clock = NodeRunner::Clock;      // of the runner's deadlines
 using PeerKey = std::pair<int, int>;  // (role, robot)
 
-// what the policy source of summary.json says; the coordinator never loads the policy
+// what the policy source of summary.json says; the coordinator never runs the policy
 std::string PolicyDescription(const config::Experiment& exp) {
   return policy::DescribePolicy(policy::FindCheckpoint(exp.checkpoint), exp.seed);
+}
+
+// the checkpoint's content hash for the run's config hash (read, not kept), as the robots'
+// ResolvePolicy finds it; empty for the policy initialised from the seed
+std::string PolicySha256(const config::Experiment& exp) {
+  const auto file = policy::FindCheckpoint(exp.checkpoint);
+  return file ? config::LoadCheckpoint(*file, exp.env.kind).content_sha256 : std::string();
 }
 
 class CoordinatorNode : internal::NodeBase {
@@ -247,8 +255,8 @@ class CoordinatorNode : internal::NodeBase {
     results::RunInfo info;
     info.command_line = options_.command_line;
     info.policy_source = PolicyDescription(exp);
-    const results::RunSummary s =
-        results::FinishSummary(exp, coordinator_, counts, seconds, info.policy_source);
+    info.policy_sha256 = PolicySha256(exp);
+    const results::RunSummary s = results::FinishSummary(exp, coordinator_, counts, seconds, info);
     const std::filesystem::path& dir = options_.run_dir;
     results::StartRunFiles(dir, exp, info);
     results::WriteRunFiles(dir, exp, coordinator_.log(), s);

@@ -47,6 +47,7 @@ int RunRun(const RunOptions& opts, std::ostream& out) {
   runtime::RunInfo info;
   info.command_line = opts.command_line;
   info.policy_source = source.description;
+  info.policy_sha256 = source.content_sha256;
   const runtime::RunSummary summary =
       runtime::RunExperiment(exp, *source.policy, opts.out, callbacks, info);
   spdlog::info("run: {} nominal episodes in {:.1f} s ({:.0f} steps/s); results in {}",

@@ -12,6 +12,7 @@
 #include "common/core/build_info.h"
 #include "common/eval/summary.h"
 #include "common/protocol/messages.h"
+#include "common/security/pki.h"
 
 namespace dcada::results {
 namespace {
@@ -162,6 +163,22 @@ std::string TaskMetricName(sim::EnvKind kind) {
   return "unknown";
 }
 
+std::string ConfigHashText(const config::Experiment& experiment, const RunInfo& info) {
+  std::string text = "dcada.config_hash.v1\nresults_version: ";
+  text.append(std::to_string(kResultsVersion)).append("\npolicy: ");
+  if (info.policy_sha256.empty()) {
+    text.append(info.policy_source);
+  } else {
+    text.append("sha256:").append(info.policy_sha256);
+  }
+  text.append("\n").append(config::ExperimentToText(experiment));
+  return text;
+}
+
+std::string ConfigHash(const config::Experiment& experiment, const RunInfo& info) {
+  return security::Sha256Hex(ConfigHashText(experiment, info));
+}
+
 RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   RunSummary s;
   s.env = std::string(sim::EnvName(exp.env.kind));
@@ -212,11 +229,12 @@ RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
 
 RunSummary FinishSummary(const config::Experiment& experiment,
                          const coord::Coordinator& coordinator, const PeerCounters& peers,
-                         double wall_seconds, const std::string& policy_source) {
+                         double wall_seconds, const RunInfo& info) {
   const coord::RunLog& log = coordinator.log();
   RunSummary s = Summarize(experiment, log);
   s.short_rollout_steps = coordinator.short_rollout_steps();
-  s.policy_source = policy_source;
+  s.policy_source = info.policy_source;
+  s.config_hash = ConfigHash(experiment, info);
   s.dropped_simulator = peers.dropped_simulator;
   s.dropped_robots = peers.dropped_robots;
   s.dropped_coordinator = coordinator.stats().dropped();
@@ -264,6 +282,7 @@ std::string SummaryJson(const RunSummary& s) {
                            {"coordinator", s.dropped_coordinator}};
   j["task_metric"] = {{"name", s.task_metric}, {"values", s.task_metric_values}};
   j["policy"] = s.policy_source;
+  j["config_hash"] = s.config_hash;
   j["wall_seconds"] = s.wall_seconds;
   j["steps_per_second"] = s.steps_per_second;
   return j.dump(2).append("\n");
@@ -302,6 +321,7 @@ std::string MetadataJson(const config::Experiment& exp, const RunInfo& info) {
   j["git_revision"] = core::GitRevision();
   j["command_line"] = info.command_line;
   j["policy"] = info.policy_source;
+  j["config_hash"] = ConfigHash(exp, info);
   j["config"] = config::ExperimentToText(exp);
   return j.dump(2).append("\n");
 }

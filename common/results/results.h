@@ -18,10 +18,17 @@
 
 namespace dcada::results {
 
+/// The version of what a run computes from its config and policy. A change to the code that
+/// alters results on purpose (the same change regenerates tests/fingerprint) increments it, so
+/// that every sweep re-runs its runs; other changes keep it, so that a rebuilt binary resumes a
+/// sweep without redoing it (docs/SWEEPS.md §Resume, interruption, shards).
+inline constexpr int kResultsVersion = 1;
+
 /// Provenance recorded in metadata.json.
 struct RunInfo {
   std::string command_line;
   std::string policy_source;  ///< e.g. "checkpoint /path/mapping.pb" or "random-init(seed=0)"
+  std::string policy_sha256;  ///< the checkpoint's content hash; empty without a checkpoint
 };
 
 /// The numbers of summary.json (see docs/METHODS.md for each field).
@@ -52,6 +59,7 @@ struct RunSummary {
   std::string task_metric;                 ///< delivered, rescued or coverage
   std::vector<double> task_metric_values;  ///< per counted nominal episode
   std::string policy_source;
+  std::string config_hash;  ///< ConfigHash of the run's experiment and policy
   double wall_seconds = 0.0;
   double steps_per_second = 0.0;
 };
@@ -73,14 +81,25 @@ std::vector<std::pair<std::string, double>> NamedCounters(sim::EnvKind kind,
 /// rescued (search_rescue) or coverage (mapping).
 std::string TaskMetricName(sim::EnvKind kind);
 
+/// The canonical text a run's config hash covers, one item a line: a header, kResultsVersion,
+/// the policy ("sha256:<content hash>" of a checkpoint, which does not depend on its path, else
+/// info.policy_source, e.g. "random-init(seed=0)", which the code and the seed determine) and
+/// the whole resolved experiment as config::ExperimentToText prints it.
+std::string ConfigHashText(const config::Experiment& experiment, const RunInfo& info);
+
+/// SHA-256 of ConfigHashText as 64 lowercase hex digits: `config_hash` of summary.json and
+/// metadata.json; a sweep counts a run as finished only when it matches (docs/SWEEPS.md).
+std::string ConfigHash(const config::Experiment& experiment, const RunInfo& info);
+
 /// The run's aggregates from the coordinator's log (no timing fields).
 RunSummary Summarize(const config::Experiment& experiment, const coord::RunLog& log);
 
 /// The whole summary of a finished run: Summarize over the coordinator's log, then what the
-/// coordinator, the peers and the clock add. Both runtimes build summary.json with this.
+/// coordinator, the peers, the clock and the run's provenance (policy source, config hash)
+/// add. Both runtimes build summary.json with this.
 RunSummary FinishSummary(const config::Experiment& experiment,
                          const coord::Coordinator& coordinator, const PeerCounters& peers,
-                         double wall_seconds, const std::string& policy_source);
+                         double wall_seconds, const RunInfo& info);
 
 /// summary.json: one JSON object (pretty-printed, fixed key order, stable schema).
 std::string SummaryJson(const RunSummary& summary);
@@ -91,7 +110,7 @@ std::string SummaryJson(const RunSummary& summary);
 std::string EpisodesJsonl(sim::EnvKind kind, const coord::RunLog& log);
 
 /// metadata.json: time, host, platform, compiler, library versions, git revision, the command
-/// line, the policy source and the full resolved config.
+/// line, the policy source, the config hash and the full resolved config.
 std::string MetadataJson(const config::Experiment& experiment, const RunInfo& info);
 
 /// Before a run: creates dir, removes a stale summary.json (its presence marks a finished

@@ -41,8 +41,7 @@ RunResult RunInProcess(const config::Experiment& experiment, const nn::Policy& p
   }
   result.log = log;
   result.bus = bus.stats();
-  result.summary =
-      results::FinishSummary(experiment, run.coordinator(), peers, seconds, info.policy_source);
+  result.summary = results::FinishSummary(experiment, run.coordinator(), peers, seconds, info);
   return result;
 }
 

@@ -3,7 +3,8 @@
 // its episodes.jsonl and of its summary.json without the timing fields and the policy path must
 // equal the committed ones. A change that alters results on purpose regenerates the file with
 //   DCADA_WRITE_FINGERPRINTS=1 build/tests/fingerprint/fingerprint_test
-// and says so in its commit (docs/PERFORMANCE.md lists the documented changes).
+// and says so in its commit (docs/PERFORMANCE.md lists the documented changes); such a change
+// also increments results::kResultsVersion, so that sweeps re-run their finished runs.
 // DCADA_FINGERPRINT_BIN=DIR runs the dcada of another build (e.g. to fingerprint a baseline).
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -87,10 +88,13 @@ int RunDcada(const Line& l, const fs::path& dir) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// summary.json without what measures time or names a path of this machine
+// summary.json without what measures time or names a path of this machine, and without the
+// config hash (provenance of the inputs, not a result; it changes with results::kResultsVersion)
 std::string ComparableSummary(const fs::path& file) {
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(ReadFile(file));
-  for (const char* key : {"wall_seconds", "steps_per_second", "policy"}) j.erase(key);
+  for (const char* key : {"wall_seconds", "steps_per_second", "policy", "config_hash"}) {
+    j.erase(key);
+  }
   return j.dump();
 }
 

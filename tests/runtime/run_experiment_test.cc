@@ -65,7 +65,7 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
     EXPECT_TRUE(std::filesystem::exists(dir / "metadata.json"));
     EXPECT_LE(p.steps_used, p.budget);
   };
-  RunInfo info{"dcada run --test", "random-init(seed=1)"};
+  RunInfo info{"dcada run --test", "random-init(seed=1)", ""};
   const RunSummary s = RunExperiment(e, policy, dir, cb, info);
   EXPECT_GE(calls, 2);
   EXPECT_EQ(last_rollouts, s.rollouts);
@@ -107,6 +107,7 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
   EXPECT_EQ(j["task_metric"]["name"], "delivered");
   EXPECT_EQ(j["task_metric"]["values"].size(), j["episodes"].get<std::size_t>());
   EXPECT_EQ(j["policy"], "random-init(seed=1)");
+  EXPECT_EQ(j["config_hash"], results::ConfigHash(e, info));
 
   // episodes.jsonl: nominal lines, evaluation lines, decision lines
   const auto lines = Lines(ReadFile(dir / "episodes.jsonl"));
@@ -144,9 +145,10 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
   // metadata.json: provenance and the full config, which loads back to the same experiment
   const nlohmann::json meta = nlohmann::json::parse(ReadFile(dir / "metadata.json"));
   for (const char* key : {"timestamp", "host", "platform", "compiler", "libraries", "git_revision",
-                          "command_line", "policy", "config"}) {
+                          "command_line", "policy", "config_hash", "config"}) {
     EXPECT_TRUE(meta.contains(key)) << key;
   }
+  EXPECT_EQ(meta["config_hash"], j["config_hash"]);
   EXPECT_EQ(meta["command_line"], "dcada run --test");
   EXPECT_TRUE(meta["libraries"].contains("eigen"));
   EXPECT_TRUE(meta["libraries"].contains("protobuf"));
@@ -190,6 +192,36 @@ TEST(RunExperimentTest, TwoThreadsGiveTheSerialResults) {
             results::EpisodesJsonl(e2.env.kind, s2.log));
   EXPECT_EQ(t1.final_phi, s1.final_phi);
   EXPECT_EQ(t2.final_phi, s2.final_phi);
+}
+
+TEST(RunExperimentTest, TheConfigHashCoversTheConfigAndThePolicyContentOnly) {
+  const config::Experiment e = SmallExperiment("mapping", "dcada", "none", 4000, 100, 1);
+  const RunInfo info{"dcada run --test", "checkpoint /a/mapping.pb", std::string(64, '1')};
+  const std::string hash = results::ConfigHash(e, info);
+  EXPECT_EQ(hash.size(), 64U);
+  EXPECT_EQ(hash, results::ConfigHash(e, info));
+  // the canonical text: header, results version, policy content, resolved config
+  const std::string text = results::ConfigHashText(e, info);
+  EXPECT_EQ(text,
+            "dcada.config_hash.v1\nresults_version: " + std::to_string(results::kResultsVersion) +
+                "\npolicy: sha256:" + std::string(64, '1') + "\n" + config::ExperimentToText(e));
+  // neither the command line nor the checkpoint's path counts, its content does
+  EXPECT_EQ(results::ConfigHash(e, {"dcada sweep", "checkpoint /b/mapping.pb", info.policy_sha256}),
+            hash);
+  EXPECT_NE(results::ConfigHash(e, {"", info.policy_source, std::string(64, '2')}), hash);
+  // without a checkpoint, the description of the policy counts
+  EXPECT_NE(results::ConfigHash(e, {"", "random-init(seed=1)", ""}),
+            results::ConfigHash(e, {"", "random-init(seed=2)", ""}));
+  // every field of the resolved config counts
+  config::Experiment sigma = e;
+  sigma.method.sigma *= 2.0;
+  EXPECT_NE(results::ConfigHash(sigma, info), hash);
+  config::Experiment horizon = e;
+  horizon.env.common.horizon = 101;
+  EXPECT_NE(results::ConfigHash(horizon, info), hash);
+  config::Experiment batch = e;
+  batch.max_batch = 2;
+  EXPECT_NE(results::ConfigHash(batch, info), hash);
 }
 
 }  // namespace
