@@ -75,10 +75,11 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
     o.stress = spec.stress;
     o.seed = spec.seed;
     o.budget = budget;
-    sweep::SweepJob job{spec, config::LoadExperiment(plan.config, o), nullptr, ""};
+    sweep::SweepJob job{spec, config::LoadExperiment(plan.config, o), nullptr, "", ""};
     const PolicySource& source = policies.Get(job.experiment);
     job.policy = source.policy.get();
     job.policy_source = source.description;
+    job.policy_sha256 = source.content_sha256;
     jobs.push_back(std::move(job));
   }
   if (!budget && !jobs.empty()) budget = jobs.front().experiment.budget;
@@ -107,6 +108,9 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
     }
     return true;
   };
+  exec.on_rerun = [](const sweep::SweepJob&, const std::string& reason) {
+    spdlog::info("sweep: {}", reason);
+  };
   exec.on_run_finished = [&](const sweep::SweepJob& job, const runtime::RunSummary& s,
                              const sweep::SweepStatus& status) {
     ++finished_here;
@@ -124,6 +128,7 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
   totals["runs_in_plan"] = all.size();
   totals["runs"] = st.total;
   totals["skipped"] = st.skipped;
+  totals["rerun"] = st.rerun;
   totals["finished"] = st.finished;
   totals["interrupted"] = result.interrupted;
   totals["remaining"] = st.total - st.done();
@@ -151,9 +156,9 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
   const std::filesystem::path record = std::filesystem::path(opts.out) / name;
   core::WriteFileAtomic(record, j.dump(2).append("\n"));
 
-  spdlog::info("sweep: {} ({} finished now, {} skipped, {} left) in {}; {}",
-               j["status"].get<std::string>(), st.finished, st.skipped, st.total - st.done(),
-               sweep::FormatDuration(result.wall_seconds), record.string());
+  spdlog::info("sweep: {} ({} finished now, {} skipped, {} rerun, {} left) in {}; {}",
+               j["status"].get<std::string>(), st.finished, st.skipped, st.rerun,
+               st.total - st.done(), sweep::FormatDuration(result.wall_seconds), record.string());
   Json line = totals;
   line["status"] = j["status"];
   line["out"] = opts.out;
@@ -184,7 +189,9 @@ Subcommand RegisterSweep(CLI::App& app) {
                   "joint environment steps per run (overrides the plan's budget)")
       ->check(WholeNumberIn(1, config::kMaxBudget));
   cmd->footer(
-      "A run is finished when its summary.json exists. Ctrl-C or SIGTERM stops between two "
+      "A run is finished when its summary.json exists and records the config hash of this "
+      "plan's run (its resolved config, policy and results version); a run finished with "
+      "another config is run again. Ctrl-C or SIGTERM stops between two "
       "rollouts: finished runs stay, the interrupted ones are redone by the same command. "
       "Exit status 0 when every run has finished, 130 when stopped.");
   return Bind(cmd, opts, &RunSweep);

@@ -30,7 +30,9 @@ std::string FormatDuration(double seconds) {
 std::string FormatStatus(const SweepStatus& st, const std::string& last) {
   std::string line = std::to_string(st.done());
   line.append("/").append(std::to_string(st.total)).append(" runs (");
-  line.append(std::to_string(st.skipped)).append(" skipped), ");
+  line.append(std::to_string(st.skipped)).append(" skipped");
+  if (st.rerun > 0) line.append(", ").append(std::to_string(st.rerun)).append(" rerun");
+  line.append("), ");
   line.append(std::to_string(st.running)).append(" running, elapsed ");
   line.append(FormatDuration(st.elapsed_seconds)).append(", ");
   line.append(std::to_string(std::llround(st.StepsPerSecond()))).append(" steps/s, ETA ");

@@ -10,6 +10,7 @@ namespace dcada::sweep {
 struct SweepStatus {
   std::size_t total = 0;              ///< runs of the sweep (or shard)
   std::size_t skipped = 0;            ///< finished before this invocation
+  std::size_t rerun = 0;              ///< to run again: finished with another config hash
   std::size_t finished = 0;           ///< finished by this invocation
   std::size_t running = 0;            ///< in progress
   std::uint64_t steps_done = 0;       ///< joint steps run by this invocation (finished and running)
@@ -27,7 +28,7 @@ struct SweepStatus {
 std::string FormatDuration(double seconds);
 
 /// One progress line: "12/300 runs (4 skipped), 2 running, elapsed 1m05s, 29800 steps/s,
-/// ETA 25m10s; last: <last>".
+/// ETA 25m10s; last: <last>"; "(4 skipped, 3 rerun)" when runs of another config are redone.
 std::string FormatStatus(const SweepStatus& status, const std::string& last);
 
 }  // namespace dcada::sweep

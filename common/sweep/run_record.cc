@@ -70,6 +70,7 @@ RunRecord ParseRunRecord(std::string_view json_text, const std::string& source) 
   r.task_metric_values = Get<std::vector<double>>(metric, "values", source);
   r.wall_seconds = Get<double>(j, "wall_seconds", source);
   r.steps_per_second = Get<double>(j, "steps_per_second", source);
+  if (j.contains("config_hash")) r.config_hash = Get<std::string>(j, "config_hash", source);
   return r;
 }
 

@@ -25,7 +25,8 @@ struct RunRecord {
   std::vector<double> task_metric_values;
   double wall_seconds = 0.0;
   double steps_per_second = 0.0;
-  std::string file;  ///< where it was read from
+  std::string config_hash;  ///< results::ConfigHash; empty in a summary written before it
+  std::string file;         ///< where it was read from
 };
 
 /// Parses a summary.json (schema dcada.run_summary.v1); throws std::runtime_error naming

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/results/results.h"
 #include "common/sim/params.h"
 #include "common/sweep/run_record.h"
 
@@ -69,9 +70,15 @@ class SharedState {
 
 }  // namespace
 
-bool IsFinished(const std::filesystem::path& dir, const SweepJob& job) {
+std::string JobConfigHash(const SweepJob& job) {
+  const results::RunInfo info{"", job.policy_source, job.policy_sha256};
+  return results::ConfigHash(job.experiment, info);
+}
+
+ResumeCheck CheckFinished(const std::filesystem::path& dir, const SweepJob& job) {
+  ResumeCheck check;
   const std::filesystem::path file = dir / "summary.json";
-  if (!std::filesystem::exists(file)) return false;
+  if (!std::filesystem::exists(file)) return check;
   const RunRecord r = ReadRunRecord(file);
   const config::Experiment& e = job.experiment;
   const RunSpec expected{std::string(sim::EnvName(e.env.kind)),
@@ -93,7 +100,28 @@ bool IsFinished(const std::filesystem::path& dir, const SweepJob& job) {
         .append(" there; use another --out or remove it");
     throw std::runtime_error(msg);
   }
-  return true;
+  // the same run: finished only if with the same config, policy and results version
+  check.recorded_hash = r.config_hash;
+  check.expected_hash = JobConfigHash(job);
+  if (r.config_hash.empty()) {
+    check.state = RunState::kNoConfigHash;
+  } else {
+    check.state = r.config_hash == check.expected_hash ? RunState::kFinished : RunState::kChanged;
+  }
+  return check;
+}
+
+std::string RerunReason(const std::filesystem::path& dir, const ResumeCheck& check) {
+  constexpr std::size_t kShown = 12;  // hex digits of each hash in the message
+  std::string msg = dir.string();
+  if (check.state == RunState::kNoConfigHash) {
+    return msg.append(": no config hash (a summary written before runs recorded one), re-running");
+  }
+  return msg.append(": config changed (hash ")
+      .append(check.recorded_hash.substr(0, kShown))
+      .append(" -> ")
+      .append(check.expected_hash.substr(0, kShown))
+      .append("), re-running");
 }
 
 ExecuteResult ExecuteSweep(const std::vector<SweepJob>& jobs, const ExecuteOptions& options) {
@@ -103,16 +131,23 @@ ExecuteResult ExecuteSweep(const std::vector<SweepJob>& jobs, const ExecuteOptio
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
 
-  // finished runs are skipped (after checking that they are this sweep's)
+  // finished runs are skipped (after checking that they are this sweep's, of the same config);
+  // finished runs of another config are run again
   SweepStatus initial;
   initial.total = jobs.size();
   std::vector<const SweepJob*> pending;
   std::uint64_t budget = 0;
   for (const SweepJob& job : jobs) {
     if (job.policy == nullptr) throw std::invalid_argument("sweep: a job without a policy");
-    if (IsFinished(options.out_dir / job.spec.RelativeDir(), job)) {
+    const std::filesystem::path dir = options.out_dir / job.spec.RelativeDir();
+    const ResumeCheck check = CheckFinished(dir, job);
+    if (check.state == RunState::kFinished) {
       ++initial.skipped;
       continue;
+    }
+    if (check.state != RunState::kNotFinished) {
+      ++initial.rerun;
+      if (options.on_rerun) options.on_rerun(job, RerunReason(dir, check));
     }
     pending.push_back(&job);
     budget += job.experiment.budget;
@@ -148,7 +183,7 @@ ExecuteResult ExecuteSweep(const std::vector<SweepJob>& jobs, const ExecuteOptio
         }
         if (should_stop()) throw Interrupted{};
       };
-      const runtime::RunInfo info{options.command_line, job->policy_source};
+      const runtime::RunInfo info{options.command_line, job->policy_source, job->policy_sha256};
       std::optional<runtime::RunSummary> summary;
       try {
         // a partial directory from an interrupted attempt starts afresh

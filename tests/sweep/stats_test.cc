@@ -102,6 +102,9 @@ TEST(SweepProgressTest, EtaFromTheStepsSoFar) {
   EXPECT_EQ(FormatStatus(s, "mapping/H3/dcada/clean/seed0"),
             "5/10 runs (2 skipped), 2 running, elapsed 2s, 1500 steps/s, ETA 4s; last: "
             "mapping/H3/dcada/clean/seed0");
+  s.rerun = 3;  // runs of another config hash are redone
+  EXPECT_EQ(FormatStatus(s, ""),
+            "5/10 runs (2 skipped, 3 rerun), 2 running, elapsed 2s, 1500 steps/s, ETA 4s");
   s.steps_done = 0;
   EXPECT_LT(s.EtaSeconds(), 0.0);
   EXPECT_EQ(FormatDuration(-1.0), "?");

@@ -1,5 +1,6 @@
 // `dcada sweep` as a library call on a small plan: results independent of --jobs, resume after
-// an interruption, shards, skipping finished runs, refusing another sweep's results
+// an interruption, shards, skipping finished runs, refusing another sweep's results, re-running
+// the runs whose config hash changed
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "common/cli/commands.h"
+#include "common/sweep/runner.h"
 #include "tests/config/temp_dir.h"
 
 namespace dcada::cli {
@@ -29,6 +31,19 @@ constexpr const char* kPlan =
     "  seed: [0, 1]\n"
     "}\n";
 constexpr std::size_t kRuns = 12;
+
+// 4 runs of two methods that both read sigma, for the config hash
+constexpr const char* kSigmaPlan =
+    "name: \"sigma\"\n"
+    "budget: 1500\n"
+    "config: \"short.pbtxt\"\n"
+    "product {\n"
+    "  env: [\"mapping\"]\n"
+    "  level: [\"H3\"]\n"
+    "  method: [\"dcada\", \"random_perturb\"]\n"
+    "  seed: [0, 1]\n"
+    "}\n";
+constexpr std::size_t kSigmaRuns = 4;
 
 std::string ReadFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -203,6 +218,103 @@ TEST_F(SweepTest, FinishedRunsAreSkippedAndAnotherBudgetIsRefused) {
         << e.what();
   }
   EXPECT_EQ(ReadFile(summary), before);
+}
+
+// the config hash of each run in results (summary.json's)
+std::map<std::string, std::string> Hashes(
+    const std::map<std::string, std::pair<nlohmann::json, std::string>>& results) {
+  std::map<std::string, std::string> hashes;
+  for (const auto& [run, files] : results) hashes[run] = files.first["config_hash"];
+  return hashes;
+}
+
+TEST_F(SweepTest, ARunOfAChangedConfigIsRerunAndAnUnchangedPlanSkipsEverything) {
+  plan_ = tmp_.Write("sigma.pbtxt", kSigmaPlan);
+  ASSERT_EQ(Sweep("dir", 2).first, 0);
+  const auto first = Results("dir");
+  ASSERT_EQ(first.size(), kSigmaRuns);
+  // every run records its config hash, the same in summary.json and metadata.json
+  const fs::path root = tmp_.path() / "dir";
+  for (const auto& [run, files] : first) {
+    const std::string hash = files.first["config_hash"];
+    EXPECT_EQ(hash.size(), 64U) << run;
+    const auto meta = nlohmann::json::parse(ReadFile(root / run / "metadata.json"));
+    EXPECT_EQ(meta["config_hash"], hash) << run;
+  }
+  // runs of different seeds or methods have different configs
+  EXPECT_NE(first.at("runs/mapping/H3/dcada/clean/seed0").first["config_hash"],
+            first.at("runs/mapping/H3/dcada/clean/seed1").first["config_hash"]);
+  EXPECT_NE(first.at("runs/mapping/H3/dcada/clean/seed0").first["config_hash"],
+            first.at("runs/mapping/H3/random_perturb/clean/seed0").first["config_hash"]);
+
+  // the unchanged plan again: every run is skipped, none rewritten
+  const fs::path summary = root / "runs/mapping/H3/dcada/clean/seed0/summary.json";
+  const std::string before = ReadFile(summary);
+  const auto [rc, again] = Sweep("dir", 2);
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(again["skipped"], kSigmaRuns);
+  EXPECT_EQ(again["rerun"], 0);
+  EXPECT_EQ(again["finished"], 0);
+  EXPECT_EQ(ReadFile(summary), before);
+
+  // sigma changed in the plan's config: every run reads it, so every run is run again
+  tmp_.Write("short.pbtxt", "env_params { common { horizon: 100 } }\nmethod { sigma: 0.2 }\n");
+  const auto [changed_rc, changed] = Sweep("dir", 2);
+  EXPECT_EQ(changed_rc, 0);
+  EXPECT_EQ(changed["status"], "complete");
+  EXPECT_EQ(changed["skipped"], 0);
+  EXPECT_EQ(changed["rerun"], kSigmaRuns);
+  EXPECT_EQ(changed["finished"], kSigmaRuns);
+  const auto second = Results("dir");
+  ASSERT_EQ(second.size(), kSigmaRuns);
+  const auto old_hashes = Hashes(first);
+  const auto new_hashes = Hashes(second);
+  for (const auto& [run, hash] : new_hashes) {
+    EXPECT_NE(hash, old_hashes.at(run)) << run;
+    EXPECT_EQ(hash.size(), 64U) << run;
+    // the perturbations are of the new sigma: another run
+    EXPECT_NE(second.at(run).second, first.at(run).second) << run;
+  }
+  const auto record = nlohmann::json::parse(ReadFile(root / "sweep.json"));
+  EXPECT_EQ(record["totals"]["rerun"], kSigmaRuns);
+
+  // the changed plan again: skipped, as the unchanged one
+  const auto [rc3, third] = Sweep("dir", 1);
+  EXPECT_EQ(rc3, 0);
+  EXPECT_EQ(third["skipped"], kSigmaRuns);
+  EXPECT_EQ(third["rerun"], 0);
+  EXPECT_EQ(third["finished"], 0);
+  EXPECT_EQ(Results("dir"), second);
+
+  // a summary without a config hash (written before runs recorded one) is run again, alone,
+  // and gives the same results with the hash
+  const std::string stripped_run = "runs/mapping/H3/random_perturb/clean/seed1";
+  nlohmann::ordered_json old =
+      nlohmann::ordered_json::parse(ReadFile(root / stripped_run / "summary.json"));
+  old.erase("config_hash");
+  std::ofstream(root / stripped_run / "summary.json") << old.dump(2) << "\n";
+  const auto [rc4, fourth] = Sweep("dir", 2);
+  EXPECT_EQ(rc4, 0);
+  EXPECT_EQ(fourth["skipped"], kSigmaRuns - 1);
+  EXPECT_EQ(fourth["rerun"], 1);
+  EXPECT_EQ(fourth["finished"], 1);
+  EXPECT_EQ(Results("dir"), second);
+}
+
+TEST(SweepResumeTest, TheReasonOfARerunNamesTheRunAndBothHashes) {
+  sweep::ResumeCheck check;
+  check.state = sweep::RunState::kChanged;
+  check.recorded_hash = std::string(64, 'a');
+  check.expected_hash = "0123456789abcdef" + std::string(48, 'f');
+  const fs::path dir = "sweeps/main/runs/mapping/H3/dcada/clean/seed0";
+  EXPECT_EQ(sweep::RerunReason(dir, check),
+            "sweeps/main/runs/mapping/H3/dcada/clean/seed0: config changed (hash aaaaaaaaaaaa -> "
+            "0123456789ab), re-running");
+  check.state = sweep::RunState::kNoConfigHash;
+  check.recorded_hash.clear();
+  EXPECT_EQ(sweep::RerunReason(dir, check),
+            "sweeps/main/runs/mapping/H3/dcada/clean/seed0: no config hash (a summary written "
+            "before runs recorded one), re-running");
 }
 
 TEST_F(SweepTest, BadOptionsAreErrors) {
