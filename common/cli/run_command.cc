@@ -80,6 +80,7 @@ int RunRun(const RunOptions& opts, std::ostream& out) {
   runtime::RunInfo info;
   info.command_line = opts.command_line;
   info.policy_source = source.description;
+  info.policy_sha256 = source.content_sha256;
   runtime::JournalOptions journal;
   journal.write = true;
   journal.resume = resume;

@@ -84,8 +84,7 @@ RunResult Execute(const config::Experiment& experiment, const nn::Policy& policy
   }
   result.log = log;
   result.bus = bus.stats();
-  result.summary =
-      results::FinishSummary(experiment, run.coordinator(), peers, seconds, info.policy_source);
+  result.summary = results::FinishSummary(experiment, run.coordinator(), peers, seconds, info);
   return result;
 }
 
