@@ -48,7 +48,7 @@ class ByteReader {
   template <class T>
   T Get() {
     static_assert(std::is_trivially_copyable_v<T>);
-    T value;
+    T value{};
     Need(sizeof(T));
     std::memcpy(&value, data_.data() + pos_, sizeof(T));
     pos_ += sizeof(T);

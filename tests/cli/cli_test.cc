@@ -280,8 +280,9 @@ TEST(CliTest, RunRefusesAnEarlierRunsDirectoryUnlessOverwritten) {
   EXPECT_EQ(again.status, 2) << again.out;
   EXPECT_NE(again.out.find("dcada: error: --out " + dir.string() +
                            ": holds the results of an earlier run (summary.json, episodes.jsonl, "
-                           "metadata.json, wire.json); pass --overwrite to remove them and run "
-                           "again there, or choose another --out"),
+                           "metadata.json, experiment.pbtxt, wire.json, journal/); pass "
+                           "--overwrite to remove them and run again there, or choose another "
+                           "--out"),
             std::string::npos)
       << again.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "wire.json"));
@@ -289,6 +290,31 @@ TEST(CliTest, RunRefusesAnEarlierRunsDirectoryUnlessOverwritten) {
   EXPECT_EQ(over.status, 0) << over.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "wire.json"));
   EXPECT_EQ(summary().substr(0, 40), first.substr(0, 40));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliTest, ResumeContinuesTheRecordedRunOnly) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dcada_cli_resume_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(Dcada("run --env mapping --budget 300 --method shared --out " + dir.string()).status,
+            0);
+  // a finished run resumes to nothing, and prints its summary
+  const Result done = Dcada("run --resume " + dir.string());
+  EXPECT_EQ(done.status, 0) << done.out;
+  EXPECT_NE(done.out.find("nothing to resume"), std::string::npos) << done.out;
+  EXPECT_NE(done.out.find("\"schema\":\"dcada.run_summary.v1\""), std::string::npos) << done.out;
+  // --resume takes the recorded experiment: no experiment flags
+  const Result flags = Dcada("run --resume " + dir.string() + " --budget 500");
+  EXPECT_EQ(flags.status, 2) << flags.out;
+  EXPECT_NE(flags.out.find("--resume continues the experiment recorded in"), std::string::npos)
+      << flags.out;
+  // a directory without a journal has nothing to resume
+  const auto empty = dir / "empty";
+  std::filesystem::create_directories(empty);
+  const Result none = Dcada("launch --resume " + empty.string());
+  EXPECT_EQ(none.status, 2) << none.out;
+  EXPECT_NE(none.out.find("experiment.pbtxt"), std::string::npos) << none.out;
   std::filesystem::remove_all(dir);
 }
 

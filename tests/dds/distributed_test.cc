@@ -201,10 +201,12 @@ TEST(Distributed, ARobotThatNeverAppearsFailsTheRunWithinTheTimeout) {
   EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
 }
 
-TEST(Distributed, ARobotThatDiesFailsTheRunAndNothingIsLeft) {
+TEST(Distributed, ARobotThatDiesWithoutRestartsFailsTheRunAndNothingIsLeft) {
+  // (with restarts, the default, the run goes on: tests/dds/restart_test.cc)
   TempDir tmp;
   const fs::path run = tmp.path() / "run";
-  const fs::path config = WriteConfig(tmp.path(), "transport { robot_timeout_s: 2 }\n");
+  const fs::path config =
+      WriteConfig(tmp.path(), "transport { robot_timeout_s: 2 restarts_per_process: 0 }\n");
   std::vector<std::string> args = RunFlags("dcada", "10000000");
   args.insert(args.begin(), {"launch", "--out", run.string(), "--config", config.string()});
   Child launcher(Dcada(args), tmp.path() / "launch.log");

@@ -77,7 +77,7 @@ class RestartTest : public ::testing::Test {
     std::vector<std::string> args = RunFlags("dcada", kBudget);
     args.insert(args.begin(), {"launch", "--out", run.string(), "--timeout", "200"});
     Child launcher(Dcada(args), tmp.path() / "launch.log");
-    std::mt19937 rng(seed);
+    std::mt19937 rng(seed);  // NOLINT(cert-msc51-cpp): a seeded kill time, reproducible
     const auto delay = std::chrono::milliseconds(300 + rng() % 2500);
     const pid_t victim = WhenRunning(run, marker, &launcher);
     ASSERT_GT(victim, 0) << launcher.log();
@@ -133,7 +133,7 @@ TEST_F(RestartTest, AKilledLauncherIsResumedAndTheRunEndsIdentical) {
   args.insert(args.begin(), {"launch", "--out", run.string(), "--timeout", "200"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   ASSERT_GT(WhenRunning(run, "dcada_coordinator", &launcher), 0) << launcher.log();
-  std::mt19937 rng(14);
+  std::mt19937 rng(14);  // NOLINT(cert-msc51-cpp): a seeded kill time, reproducible
   std::this_thread::sleep_for(std::chrono::milliseconds(500 + rng() % 2000));
   ASSERT_EQ(::kill(launcher.pid(), SIGKILL), 0);
   EXPECT_EQ(launcher.Wait(), -1);

@@ -218,7 +218,10 @@ TEST(Wire, TeamMessagesRoundTripAndCheckTheirEnumerations) {
   ASSERT_TRUE(FromWire(we, &ev_back));
   EXPECT_EQ(ev_back.kind, protocol::EventKind::kDecisionStart);
   EXPECT_EQ(ev_back.count, 8);
-  we.kind = 4;
+  we.kind = 4;  // the newest kind, a checkpoint marker
+  ASSERT_TRUE(FromWire(we, &ev_back));
+  EXPECT_EQ(ev_back.kind, protocol::EventKind::kCheckpoint);
+  we.kind = 5;
   EXPECT_FALSE(FromWire(we, &ev_back));
 }
 
