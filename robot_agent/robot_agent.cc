@@ -97,6 +97,16 @@ const RobotAgent::Binding* RobotAgent::Find(std::uint32_t rollout_id) const {
 }
 
 void RobotAgent::Receive(const protocol::Observation& obs, bool retry, protocol::Outbox* out) {
+  // the step answered last, observed again (the simulator resent it: our action or its
+  // observation was lost): the same action again, not computed twice
+  if (has_last_action_ && obs.step == last_action_.step && obs.step == next_step_ - 1 &&
+      obs.rows == last_action_.rows &&
+      std::equal(obs.rollout_id.begin(), obs.rollout_id.begin() + obs.rows,
+                 last_action_.rollout_id.begin())) {
+    out->emplace_back(last_action_);
+    ++stats_.actions_resent;
+    return;
+  }
   if (obs.step < next_step_) {
     ++stats_.dropped_stale;
     return;
@@ -187,6 +197,8 @@ void RobotAgent::Act(const protocol::Observation& obs, protocol::Outbox* out) {
         std::to_string(obs.step));
   }
   stats_.actions_sent += static_cast<std::uint64_t>(obs.rows);
+  last_action_ = action;
+  has_last_action_ = true;
   // a later step than expected: the observations between were lost (a best-effort world
   // channel); the simulator has applied its fallback for them
   stats_.steps_skipped += static_cast<std::uint64_t>(obs.step - next_step_);
@@ -452,6 +464,7 @@ void RobotAgent::ResetRun() {
   bound_.clear();
   newest_announced_.reset();
   next_step_ = 0;
+  has_last_action_ = false;
   deciding_ = false;
   gradient_rollout_.reset();
   check_.open = false;

@@ -42,6 +42,9 @@ struct RobotStats {
   std::uint64_t perturbations = 0;
   std::uint64_t gradient_updates = 0;  ///< Adam steps applied
   std::uint64_t checkpoints = 0;       ///< checkpoint markers applied
+  /// the observation of the step answered last came again (resent by the simulator after a
+  /// loss): the same action went again, computed once (not dropped)
+  std::uint64_t actions_resent = 0;
   std::uint64_t dropped() const;
 };
 
@@ -155,6 +158,9 @@ class RobotAgent {
   // the simulator's next step (numbered over the run)
   std::int32_t next_step_ = 0;
   std::optional<protocol::Observation> deferred_;
+  // the last action sent, for a resent observation of its step
+  protocol::Action last_action_;
+  bool has_last_action_ = false;
 
   // current decision: eps_m in column m
   bool deciding_ = false;

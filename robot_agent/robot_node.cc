@@ -146,6 +146,7 @@ class RobotNode : internal::NodeBase {
     counters_.accepted_updates = st.accepted_updates;
     counters_.perturbations = st.perturbations;
     counters_.steps_skipped = st.steps_skipped;
+    counters_.resent = st.actions_resent;
     counters_.written = action_writer_->written();
   }
 

@@ -27,6 +27,8 @@ simserver::StepDeadline::Timeouts TimeoutsOf(const config::TransportParams& t) {
                                        : simserver::StepDeadline::Duration::zero();
   d.robot = Seconds(t.robot_timeout_s);
   d.stall = Seconds(t.stall_timeout_s);
+  d.resend =
+      t.resend_ms > 0.0 ? Seconds(t.resend_ms / 1000.0) : simserver::StepDeadline::Duration::zero();
   return d;
 }
 
@@ -92,6 +94,11 @@ class SimNode : internal::NodeBase {
           sim_.StepWithFallback(transport_.fallback == config::Fallback::kHold, &out_);
           Flush();
           break;
+        case Due::kResend:
+          sim_.ResendObservations(&out_);
+          deadline_.Resent(Clock::now());
+          Flush(/*resend=*/true);
+          break;
         case Due::kRobotTimeout:
           Fail(MissingRobots() + " sent no action for " +
                std::to_string(static_cast<int>(transport_.robot_timeout_s)) + " s (batch " +
@@ -143,8 +150,9 @@ class SimNode : internal::NodeBase {
   }
 
   // writes what the machine sent; a new step's observations start its clock
-  void Flush() {
-    bool stepped = false;
+  // (a resend repeats the current step's observations: no new step, no round trip)
+  void Flush(bool resend = false) {
+    bool stepped = resend;
     for (const protocol::Message& msg : out_) {
       if (const auto* obs = std::get_if<protocol::Observation>(&msg)) {
         if (!stepped) {
@@ -189,6 +197,8 @@ class SimNode : internal::NodeBase {
     counters_.dropped = st.dropped();
     counters_.fallback_actions = st.fallback_actions;
     counters_.late_actions = st.dropped_step_mismatch + st.dropped_wrong_rollout;
+    counters_.resent = st.observations_resent;
+    counters_.repeated_actions = st.repeated_actions;
     counters_.rtt_p50_us = Quantile(rtt_us_, 0.5);
     counters_.rtt_p99_us = Quantile(rtt_us_, 0.99);
     counters_.rtt_max_us = Quantile(rtt_us_, 1.0);

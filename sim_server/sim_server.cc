@@ -109,11 +109,15 @@ void SimServer::Handle(const protocol::Action& action, protocol::Outbox* out) {
     ++stats_.dropped_wrong_rollout;
     return;
   }
+  const auto r = static_cast<std::size_t>(action.robot);
+  if (resent_ && (action.step == t_ - 1 || (action.step == t_ && received_[r]))) {
+    ++stats_.repeated_actions;  // an answer to a resent observation
+    return;
+  }
   if (action.step != t_) {
     ++stats_.dropped_step_mismatch;
     return;
   }
-  const auto r = static_cast<std::size_t>(action.robot);
   if (received_[r]) {
     ++stats_.dropped_duplicate;
     return;
@@ -194,21 +198,33 @@ void SimServer::Advance(protocol::Outbox* out) {
 
 void SimServer::SendObservations(protocol::Outbox* out) {
   // one message per robot, carrying only that robot's observation in each live world
+  for (int i = 0; i < sim::kNumRobots; ++i) SendObservation(i, out);
+}
+
+void SimServer::SendObservation(int robot, protocol::Outbox* out) {
   const int dim = world_.obs_dim();
+  auto& obs =
+      std::get<protocol::Observation>(out->emplace_back(std::in_place_type<protocol::Observation>));
+  obs.batch_id = batch_id_;  // the newest group started
+  obs.step = t_;
+  obs.robot = robot;
+  obs.dim = dim;
+  obs.rows = live();
+  for (int k = 0; k < obs.rows; ++k) {
+    const Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k)])];
+    obs.rollout_id[static_cast<std::size_t>(k)] = slot.start.rollout_id;
+    const float* src = world_.Observation(slot.state, robot);
+    std::copy(src, src + dim, obs.row(k));
+  }
+}
+
+void SimServer::ResendObservations(protocol::Outbox* out) {
+  if (live_.empty()) return;
+  resent_ = true;
   for (int i = 0; i < sim::kNumRobots; ++i) {
-    auto& obs = std::get<protocol::Observation>(
-        out->emplace_back(std::in_place_type<protocol::Observation>));
-    obs.batch_id = batch_id_;  // the newest group started
-    obs.step = t_;
-    obs.robot = i;
-    obs.dim = dim;
-    obs.rows = live();
-    for (int k = 0; k < obs.rows; ++k) {
-      const Slot& slot = slots_[static_cast<std::size_t>(live_[static_cast<std::size_t>(k)])];
-      obs.rollout_id[static_cast<std::size_t>(k)] = slot.start.rollout_id;
-      const float* src = world_.Observation(slot.state, i);
-      std::copy(src, src + dim, obs.row(k));
-    }
+    if (received_[static_cast<std::size_t>(i)]) continue;
+    SendObservation(i, out);
+    ++stats_.observations_resent;
   }
 }
 

@@ -28,6 +28,10 @@ struct SimServerStats {
   std::uint64_t dropped_capacity = 0;       ///< a start beyond protocol::kMaxBatch live worlds
   std::uint64_t fallback_actions =
       0;  ///< missing actions (robot x world) replaced by StepWithFallback
+  std::uint64_t observations_resent = 0;  ///< ResendObservations: one per robot and resend
+  /// a robot's action again for a step it had answered (the answer to a resent observation):
+  /// harmless, not dropped
+  std::uint64_t repeated_actions = 0;
   std::uint64_t dropped() const;
 };
 
@@ -67,6 +71,10 @@ class SimServer {
   /// missing robot's actions become zero, or (hold) its previous action in each world (zero at
   /// the world's first step), and the worlds step. Does nothing when no batch is running.
   void StepWithFallback(bool hold, protocol::Outbox* out);
+  /// What the transport edge calls when a step's actions are late (a sample lost on a
+  /// best-effort world channel): the current step's observations again, to each robot whose
+  /// actions have not arrived. Does nothing when no batch is running.
+  void ResendObservations(protocol::Outbox* out);
   /// The step the live worlds wait for (steps are numbered from 0 over the server's life; a
   /// world's own step count is its state's t).
   int step() const { return t_; }
@@ -101,6 +109,7 @@ class SimServer {
   void Join(protocol::Outbox* out);
   void Advance(protocol::Outbox* out);
   void SendObservations(protocol::Outbox* out);
+  void SendObservation(int robot, protocol::Outbox* out);
   void SendReport(const Slot& slot, protocol::Outbox* out);
 
   sim::World world_;
@@ -117,6 +126,7 @@ class SimServer {
   std::int32_t batch_size_ = 0;
   std::uint32_t last_rollout_ = 0;  // the newest rollout id accepted
   int t_ = 0;
+  bool resent_ = false;  // observations were resent: repeated answers are expected
   std::array<bool, sim::kNumRobots> received_{};
   int num_received_ = 0;
 };

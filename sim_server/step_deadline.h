@@ -23,6 +23,9 @@ class StepDeadline {
     Duration robot = std::chrono::seconds(10);
     /// no message at all for this long while no rollout runs fails the run
     Duration stall = std::chrono::seconds(30);
+    /// a step's observations go again to the robots whose actions are this late (and again
+    /// after as long); zero: never
+    Duration resend = Duration::zero();
   };
 
   enum class Due : std::uint8_t {
@@ -30,13 +33,19 @@ class StepDeadline {
     kFallback,      ///< step now with the fallback for the missing actions
     kRobotTimeout,  ///< a robot sent no action for the robot timeout: fail
     kStall,         ///< no rollout started for the stall timeout: fail
+    kResend,        ///< send the late robots their observations again
   };
 
   StepDeadline(const Timeouts& timeouts, TimePoint now)
-      : timeouts_(timeouts), step_sent_(now), last_message_(now) {}
+      : timeouts_(timeouts), step_sent_(now), last_message_(now), resent_(now) {}
 
   /// A new step's observations went out at `t`: its action and robot timeouts start.
-  void StepSent(TimePoint t) { step_sent_ = t; }
+  void StepSent(TimePoint t) {
+    step_sent_ = t;
+    resent_ = t;
+  }
+  /// The late robots' observations went again at `t`.
+  void Resent(TimePoint t) { resent_ = t; }
   /// A message came in at `t`.
   void MessageReceived(TimePoint t) { last_message_ = t; }
 
@@ -46,6 +55,7 @@ class StepDeadline {
     if (!active) return now - last_message_ > timeouts_.stall ? Due::kStall : Due::kNothing;
     if (now >= step_sent_ + timeouts_.robot) return Due::kRobotTimeout;
     if (has_fallback() && now >= step_sent_ + timeouts_.action) return Due::kFallback;
+    if (has_resend() && now >= resent_ + timeouts_.resend) return Due::kResend;
     return Due::kNothing;
   }
 
@@ -55,16 +65,19 @@ class StepDeadline {
     if (!active) return last_message_ + timeouts_.stall + Duration(1);
     TimePoint next = step_sent_ + timeouts_.robot;
     if (has_fallback()) next = std::min(next, step_sent_ + timeouts_.action);
+    if (has_resend()) next = std::min(next, resent_ + timeouts_.resend);
     return next;
   }
 
   TimePoint step_sent() const { return step_sent_; }
   bool has_fallback() const { return timeouts_.action > Duration::zero(); }
+  bool has_resend() const { return timeouts_.resend > Duration::zero(); }
 
  private:
   Timeouts timeouts_;
   TimePoint step_sent_;
   TimePoint last_message_;
+  TimePoint resent_;
 };
 
 }  // namespace dcada::simserver

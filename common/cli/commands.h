@@ -58,6 +58,7 @@ struct LaunchOptions {
   std::string team_qos;
   std::string logger_qos;
   std::optional<double> action_timeout_ms;
+  std::optional<double> resend_ms;
   std::optional<int> domain;  ///< DDS domain id; default: one free on this machine
   /// with `domain`: other participants on it are expected (an observer, a test's rogue); its
   /// bound ports are then no error (another dcada launch holding it still is)

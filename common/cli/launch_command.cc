@@ -209,8 +209,8 @@ void RefuseExperimentFlags(const LaunchOptions& opts) {
                    !e.stress.empty() || e.seed || !r.method.empty() || !r.ablation.empty() ||
                    r.budget || !r.checkpoint.empty() || r.max_batch || r.checkpoint_episodes ||
                    !opts.transport.empty() || !opts.world_qos.empty() || !opts.team_qos.empty() ||
-                   !opts.logger_qos.empty() || opts.action_timeout_ms || r.overwrite ||
-                   opts.omit_robot;
+                   !opts.logger_qos.empty() || opts.action_timeout_ms || opts.resend_ms ||
+                   r.overwrite || opts.omit_robot;
   if (any) {
     throw std::invalid_argument(
         "--resume continues the experiment recorded in " +
@@ -232,6 +232,7 @@ config::Overrides LaunchOverrides(const LaunchOptions& opts) {
   if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
   if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
   o.action_timeout_ms = opts.action_timeout_ms;
+  o.resend_ms = opts.resend_ms;
   return o;
 }
 
@@ -266,6 +267,11 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->add_option("--logger-qos", opts->logger_qos, "QoS profile of the logger channel");
   cmd->add_option("--action-timeout-ms", opts->action_timeout_ms,
                   "how long the simulator waits for a step's actions (0: for ever)")
+      ->check(NonNegative());
+  cmd->add_option("--resend-ms", opts->resend_ms,
+                  "send a step's observations again to robots whose actions are this late, and "
+                  "answer them again (0: never); with a best-effort world channel a lost sample "
+                  "then costs this instead of a fallback (docs/WIRE.md)")
       ->check(NonNegative());
   cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
       ->check(WholeNumberIn(0, launch::kMaxDomainId));

@@ -40,6 +40,7 @@ schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   if (o.team_qos) c.mutable_transport()->set_team_qos(*o.team_qos);
   if (o.logger_qos) c.mutable_transport()->set_logger_qos(*o.logger_qos);
   if (o.action_timeout_ms) c.mutable_transport()->set_action_timeout_ms(*o.action_timeout_ms);
+  if (o.resend_ms) c.mutable_transport()->set_resend_ms(*o.resend_ms);
   return c;
 }
 

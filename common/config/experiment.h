@@ -58,6 +58,7 @@ struct Overrides {
   std::optional<std::string> team_qos;
   std::optional<std::string> logger_qos;
   std::optional<double> action_timeout_ms;
+  std::optional<double> resend_ms;
 };
 
 /// Resolves a run: the embedded configs/experiments/default.pbtxt, then `file` (field-wise;

@@ -130,10 +130,13 @@ TransportParams ResolveTransport(const Checker& c) {
            "'" + t.logger.name + "' is best effort; the logger channel must be reliable");
   }
   t.action_timeout_ms = c.Real("action_timeout_ms", R::Closed(0.0, 60000.0));
-  if (t.world.reliability == Reliability::kBestEffort && t.action_timeout_ms <= 0.0) {
+  t.resend_ms = c.Real("resend_ms", R::Closed(0.0, 60000.0));
+  if (t.world.reliability == Reliability::kBestEffort && t.action_timeout_ms <= 0.0 &&
+      t.resend_ms <= 0.0) {
     c.Fail("action_timeout_ms", "must be positive with a best-effort world channel ('" +
                                     t.world.name +
-                                    "'): a lost observation or action would stall the step");
+                                    "') unless resend_ms is: a lost observation or action would "
+                                    "stall the step");
   }
   t.fallback = c.OneOf("fallback", {"zero", "hold"}) == "zero" ? Fallback::kZero : Fallback::kHold;
   t.robot_timeout_s = c.Real("robot_timeout_s", R::LeftOpen(0.0, 3600.0));
@@ -155,6 +158,7 @@ schema::TransportConfig TransportToProto(const TransportParams& t) {
   p.set_team_qos(t.team.name);
   p.set_logger_qos(t.logger.name);
   p.set_action_timeout_ms(t.action_timeout_ms);
+  p.set_resend_ms(t.resend_ms);
   p.set_fallback(std::string(FallbackName(t.fallback)));
   p.set_robot_timeout_s(t.robot_timeout_s);
   p.set_discovery_timeout_s(t.discovery_timeout_s);

@@ -31,6 +31,10 @@ struct TransportParams {
   std::string profile;  ///< Cyclone DDS XML profile configs/transport/<profile>.xml
   QosProfile world, team, logger;
   double action_timeout_ms = 0;  ///< 0: wait for every action (up to robot_timeout_s)
+  /// the simulator sends a step's observations again to the robots whose actions are this
+  /// late, and every resent observation is answered again (a lost sample on a best-effort world
+  /// channel costs this, not a fallback); 0: never (docs/WIRE.md §Loss)
+  double resend_ms = 0;
   Fallback fallback = Fallback::kHold;
   double robot_timeout_s = 10;
   double discovery_timeout_s = 20;

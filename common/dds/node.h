@@ -52,9 +52,12 @@ struct NodeCounters {
   std::uint64_t lock_steps = 0;  ///< simulator: batch steps (one observation-action round trip)
   std::uint64_t fallback_actions = 0;
   std::uint64_t late_actions = 0;
-  std::uint64_t steps_skipped = 0;  ///< robots: steps whose observation never arrived
-  std::uint64_t wakeups = 0;        ///< times the node's thread returned from its waitset
-  std::uint64_t idle_wakeups = 0;   ///< of those, with no sample taken (timers, matching, stop)
+  /// simulator: observations sent again to late robots; robots: actions sent again for them
+  std::uint64_t resent = 0;
+  std::uint64_t repeated_actions = 0;  ///< simulator: answers to resent observations
+  std::uint64_t steps_skipped = 0;     ///< robots: steps whose observation never arrived
+  std::uint64_t wakeups = 0;           ///< times the node's thread returned from its waitset
+  std::uint64_t idle_wakeups = 0;      ///< of those, with no sample taken (timers, matching, stop)
   double rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;
   std::uint64_t written = 0;  ///< samples written, all topics but the process status
   std::map<std::string, TopicCounters> topics;  ///< per topic written, the status included

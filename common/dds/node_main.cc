@@ -43,6 +43,8 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"lock_steps", c.lock_steps},
           {"fallback_actions", c.fallback_actions},
           {"late_actions", c.late_actions},
+          {"resent", c.resent},
+          {"repeated_actions", c.repeated_actions},
           {"steps_skipped", c.steps_skipped},
           {"wakeups", c.wakeups},
           {"idle_wakeups", c.idle_wakeups},

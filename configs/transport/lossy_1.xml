@@ -20,9 +20,9 @@
     </Discovery>
     <Internal>
       <!-- loss recovery in milliseconds, not Cyclone's default 100 ms: a reliable writer with
-           unacknowledged samples heartbeats every 10 ms and a reader asks for what it misses
+           unacknowledged samples heartbeats every 2 ms and a reader asks for what it misses
            at once (docs/WIRE.md, "Loss") -->
-      <HeartbeatInterval min="5ms" minsched="5ms">10ms</HeartbeatInterval>
+      <HeartbeatInterval min="1ms" minsched="1ms">2ms</HeartbeatInterval>
       <NackDelay>0ms</NackDelay>
       <Test>
         <!-- per mille of every outgoing packet of the process dropped before sendmsg -->

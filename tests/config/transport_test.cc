@@ -54,13 +54,27 @@ TEST(Transport, DefaultsAndFlags) {
   EXPECT_EQ(LoadExperimentText(ExperimentToText(e), "resolved"), e);
 }
 
+TEST(Transport, ResendsLetABestEffortWorldChannelWaitForEveryAction) {
+  Overrides o;
+  o.world_qos = "best_effort_keep_last_1";
+  o.resend_ms = 0.5;
+  const config::Experiment e = LoadExperiment(std::nullopt, o);
+  EXPECT_EQ(e.transport.resend_ms, 0.5);
+  EXPECT_EQ(e.transport.action_timeout_ms, 0.0);
+  EXPECT_EQ(LoadExperiment(std::nullopt, {}).transport.resend_ms, 0.0);
+  o.resend_ms = -1.0;
+  EXPECT_NE(ConfigErrorOf([&] { LoadExperiment(std::nullopt, o); }).find("resend_ms"),
+            std::string::npos);
+}
+
 TEST(Transport, ErrorsNameTheFlagOrFieldAndTheReason) {
   Overrides o;
   o.world_qos = "sensor_data";
   EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, o); }),
             "configs/experiments/default.pbtxt (embedded):20:3: field "
             "'transport.action_timeout_ms': must be positive with a best-effort world channel "
-            "('sensor_data'): a lost observation or action would stall the step");
+            "('sensor_data') unless resend_ms is: a lost observation or action would stall the "
+            "step");
   Overrides team;
   team.team_qos = "sensor_data";
   EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, team); }),

@@ -17,3 +17,7 @@ add_dependencies(dds_fault_test dcada dcada_sim_server dcada_robot_agent dcada_c
 dcada_add_test(dds_restart_test LABEL fault TIMEOUT 600 SOURCES restart_test.cc
                LIBS dcada::launch nlohmann_json::nlohmann_json)
 add_dependencies(dds_restart_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# 20 % loss on a best-effort world channel with resends: identical to the loss-free run
+dcada_add_test(dds_loss_test LABEL fault TIMEOUT 300 SOURCES loss_test.cc
+               LIBS dcada::launch nlohmann_json::nlohmann_json)
+add_dependencies(dds_loss_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)

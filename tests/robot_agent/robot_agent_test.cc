@@ -169,6 +169,32 @@ std::array<float, 2> Expected(const Eigen::VectorXf* phi, const protocol::Observ
   return a;
 }
 
+TEST(RobotAgentTest, AResentObservationOfTheLastStepGetsTheSameActionAgain) {
+  RobotAgent agent = MakeAgent("obs_norm", 1);
+  Team team;
+  Outbox out;
+  agent.Handle(team.Event(EventKind::kRunStart), &out);
+  agent.Handle(team.Announce(0, Purpose::kNominal), &out);
+  agent.Handle(Obs(0, 0, 1), &out);
+  ASSERT_EQ(out.size(), 1U);
+  const protocol::Action first = std::get<protocol::Action>(out[0]);
+  const std::int64_t seen = agent.normalizer().count();
+  out.clear();
+  agent.Handle(Obs(0, 0, 1), &out);  // resent by the simulator: the action was lost
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]), first);
+  EXPECT_EQ(agent.stats().actions_resent, 1U);
+  EXPECT_EQ(agent.normalizer().count(), seen);  // learnt from once
+  EXPECT_EQ(agent.stats().dropped(), 0U);
+  out.clear();
+  agent.Handle(Obs(0, 1, 1), &out);
+  EXPECT_EQ(out.size(), 1U);
+  out.clear();
+  agent.Handle(Obs(0, 0, 1), &out);  // older than the last step: stale
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(agent.stats().dropped_stale, 1U);
+}
+
 TEST(RobotAgentTest, ActsOnlyOnItsOwnObservation) {
   RobotAgent agent = MakeAgent("shared", 2);
   Team team;
@@ -409,26 +435,35 @@ TEST(RobotAgentTest, EarlyObservationWaitsForItsAnnouncement) {
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(Row0(out[0]), Expected(nullptr, Obs(0, 0, 0)));
 
-  // stale and wrong-sized observations are dropped
+  // the answered step again (resent by the simulator) gets the same action again; a
+  // wrong-sized observation is dropped
+  const protocol::Action answered = std::get<protocol::Action>(out[0]);
   out.clear();
   agent.Handle(Obs(0, 0, 0), &out);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(std::get<protocol::Action>(out[0]), answered);
+  EXPECT_EQ(agent.stats().actions_resent, 1U);
+  out.clear();
   protocol::Observation bad = Obs(0, 1, 0);
   bad.dim = 12;
   agent.Handle(bad, &out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(agent.stats().dropped_stale, 1U);
+  EXPECT_EQ(agent.stats().dropped_stale, 0U);
   EXPECT_EQ(agent.stats().dropped_malformed, 1U);
 
-  // a later step (steps 1..4 lost on a best-effort channel) is acted on; then 1..5 are stale
+  // a later step (steps 1..4 lost on a best-effort channel) is acted on; then 1..4 are stale
   agent.Handle(Obs(0, 5, 0), &out);
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(std::get<protocol::Action>(out[0]).step, 5);
   EXPECT_EQ(agent.stats().steps_skipped, 4U);
   out.clear();
   agent.Handle(Obs(0, 3, 0), &out);
-  agent.Handle(Obs(0, 5, 0), &out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(agent.stats().dropped_stale, 3U);
+  EXPECT_EQ(agent.stats().dropped_stale, 1U);
+  agent.Handle(Obs(0, 5, 0), &out);  // the answered step: answered again
+  EXPECT_EQ(out.size(), 1U);
+  EXPECT_EQ(agent.stats().actions_resent, 2U);
+  out.clear();
   agent.Handle(Obs(0, 6, 0), &out);
   EXPECT_EQ(out.size(), 1U);
   EXPECT_EQ(agent.stats().steps_skipped, 4U);

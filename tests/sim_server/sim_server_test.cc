@@ -118,6 +118,38 @@ TEST(SimServerTest, StepsOnlyWhenAllFourActionsArrived) {
   EXPECT_EQ(std::get<Observation>(out[0]).step, 1);
 }
 
+TEST(SimServerTest, ResendsTheStepToLateRobotsAndTakesRepeatedAnswersAsHarmless) {
+  SimServer sim = MakeServer(Exp("mapping"));
+  Outbox out;
+  sim.Handle(Start(0, 5, 50), &out);
+  const Observation first = std::get<Observation>(out[2]);
+  out.clear();
+  sim.Handle(Act(0, 0, 0), &out);
+  sim.Handle(Act(0, 0, 1), &out);
+  // robots 2 and 3 are late: their observations go again, the same ones
+  sim.ResendObservations(&out);
+  ASSERT_EQ(out.size(), 2U);
+  const Observation again = std::get<Observation>(out[0]);
+  EXPECT_EQ(again.robot, 2);
+  EXPECT_EQ(again.step, first.step);
+  EXPECT_TRUE(std::equal(again.row(0), again.row(0) + again.dim, first.row(0)));
+  EXPECT_EQ(std::get<Observation>(out[1]).robot, 3);
+  EXPECT_EQ(sim.stats().observations_resent, 2U);
+  out.clear();
+  // robot 1 answers its (original) observation twice: harmless, not dropped
+  sim.Handle(Act(0, 0, 1), &out);
+  sim.Handle(Act(0, 0, 2), &out);
+  sim.Handle(Act(0, 0, 3), &out);
+  EXPECT_EQ(sim.state().t, 1);
+  ASSERT_EQ(out.size(), 4U);
+  sim.Handle(Act(0, 0, 2), &out);  // the answer to the resend comes after the step
+  EXPECT_EQ(sim.stats().repeated_actions, 2U);
+  EXPECT_EQ(sim.stats().dropped(), 0U);
+  // a step that is far off is still dropped
+  sim.Handle(Act(0, 7, 2), &out);
+  EXPECT_EQ(sim.stats().dropped_step_mismatch, 1U);
+}
+
 TEST(SimServerTest, ReportEqualsRunEpisodeWithTheSameActions) {
   for (const char* env : {"warehouse", "search_rescue", "mapping"}) {
     const auto e = Exp(env, 80);

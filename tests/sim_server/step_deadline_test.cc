@@ -50,6 +50,28 @@ TEST(StepDeadlineTest, TheActionTimeoutComesFirstThenTheRobotTimeout) {
   EXPECT_EQ(d.Next(true), kT0 + 110ms);
 }
 
+TEST(StepDeadlineTest, AResendIsDueEveryResendIntervalUntilTheStepIsDone) {
+  StepDeadline::Timeouts t = Timeouts(StepDeadline::Duration::zero());
+  t.resend = 2ms;
+  StepDeadline d(t, kT0);
+  EXPECT_TRUE(d.has_resend());
+  d.StepSent(kT0);
+  EXPECT_EQ(d.Check(true, kT0 + 2ms - 1ns), Due::kNothing);
+  EXPECT_EQ(d.Next(true), kT0 + 2ms);
+  EXPECT_EQ(d.Check(true, kT0 + 2ms), Due::kResend);
+  d.Resent(kT0 + 2ms);
+  EXPECT_EQ(d.Check(true, kT0 + 3ms), Due::kNothing);
+  EXPECT_EQ(d.Next(true), kT0 + 4ms);
+  EXPECT_EQ(d.Check(true, kT0 + 4ms), Due::kResend);
+  // the robot timeout still ends a step that never completes; between rollouts nothing resends
+  EXPECT_EQ(d.Check(true, kT0 + 2s), Due::kRobotTimeout);
+  EXPECT_EQ(d.Check(false, kT0 + 4ms), Due::kNothing);
+  // a new step starts its own interval
+  d.StepSent(kT0 + 10ms);
+  EXPECT_EQ(d.Check(true, kT0 + 11ms), Due::kNothing);
+  EXPECT_EQ(d.Check(true, kT0 + 12ms), Due::kResend);
+}
+
 TEST(StepDeadlineTest, WithoutAnActionTimeoutOnlyTheRobotTimeoutIsDue) {
   StepDeadline d(Timeouts(StepDeadline::Duration::zero()), kT0);
   EXPECT_FALSE(d.has_fallback());
