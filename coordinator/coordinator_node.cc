@@ -273,6 +273,7 @@ class CoordinatorNode : internal::NodeBase {
     for (const auto& [key, st] : peers_) {
       if (key.first == 0) {
         counts.dropped_simulator = st.dropped;
+        counts.fallback_actions = st.fallback_actions;
       } else {
         counts.dropped_robots += st.dropped;
         counts.gradient_updates[static_cast<std::size_t>(key.second)] = st.gradient_updates;

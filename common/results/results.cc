@@ -238,6 +238,7 @@ RunSummary FinishSummary(const config::Experiment& experiment,
   s.config_hash = ConfigHash(experiment, info);
   s.dropped_simulator = peers.dropped_simulator;
   s.dropped_robots = peers.dropped_robots;
+  s.fallback_actions = peers.fallback_actions;
   s.dropped_coordinator = coordinator.stats().dropped();
   s.gradient_updates = peers.gradient_updates;
   s.wall_seconds = wall_seconds;
@@ -282,6 +283,7 @@ std::string SummaryJson(const RunSummary& s) {
   j["dropped_messages"] = {{"simulator", s.dropped_simulator},
                            {"robots", s.dropped_robots},
                            {"coordinator", s.dropped_coordinator}};
+  j["fallback_actions"] = s.fallback_actions;
   j["task_metric"] = {{"name", s.task_metric}, {"values", s.task_metric_values}};
   j["policy"] = s.policy_source;
   j["config_hash"] = s.config_hash;

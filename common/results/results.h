@@ -57,6 +57,9 @@ struct RunSummary {
   std::uint64_t team_messages = 0;
   std::uint64_t checkpoints = 0;  ///< checkpoint markers (team samples, not the method's)
   std::uint64_t dropped_simulator = 0, dropped_robots = 0, dropped_coordinator = 0;
+  /// missing actions the simulator replaced by its fallback (a best-effort world channel with an
+  /// action timeout; 0 means every step ran with the robots' own actions)
+  std::uint64_t fallback_actions = 0;
   std::string task_metric;                 ///< delivered, rescued or coverage
   std::vector<double> task_metric_values;  ///< per counted nominal episode
   std::string policy_source;
@@ -69,6 +72,7 @@ struct RunSummary {
 /// process, or from the final ProcessStatus of each process over DDS.
 struct PeerCounters {
   std::uint64_t dropped_simulator = 0;
+  std::uint64_t fallback_actions = 0;               ///< the simulator's (robot x world) fallbacks
   std::uint64_t dropped_robots = 0;                 ///< summed over the robots
   std::array<std::uint64_t, 4> gradient_updates{};  ///< per robot
 };

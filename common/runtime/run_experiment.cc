@@ -75,6 +75,7 @@ RunResult Execute(const config::Experiment& experiment, const nn::Policy& policy
 
   results::PeerCounters peers;
   peers.dropped_simulator = run.sim().stats().dropped();
+  peers.fallback_actions = run.sim().stats().fallback_actions;
   RunResult result;
   for (int i = 0; i < protocol::kNumRobots; ++i) {
     const auto u = static_cast<std::size_t>(i);

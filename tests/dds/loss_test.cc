@@ -41,6 +41,8 @@ TEST(Loss, ResendsRepairTwentyPercentLossWithoutChangingTheRun) {
   const auto sim = nlohmann::json::parse(ReadFile(run / "proc" / "sim_server.json"));
   EXPECT_GT(sim["counters"]["resent"].get<std::uint64_t>(), 0U);
   EXPECT_EQ(sim["counters"]["fallback_actions"].get<std::uint64_t>(), 0U);
+  const auto summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
+  EXPECT_EQ(summary["fallback_actions"].get<std::uint64_t>(), 0U);
   std::uint64_t answered_again = 0;
   for (int r = 0; r < 4; ++r) {
     const auto robot =

@@ -107,6 +107,10 @@ variant { name: "best_effort_lossy" transport: "lossy_20" world_qos: "best_effor
   // 20% lost on a best-effort world channel: fallbacks, and other episodes
   EXPECT_GT(rows["best_effort_lossy"]["fallback_actions"].get<std::uint64_t>(), 0U);
   EXPECT_NE(ReadText(sweep / "runs/best_effort_lossy/episodes.jsonl"), clean);
+  // and summary.json says how many
+  const auto be_summary =
+      nlohmann::json::parse(ReadText(sweep / "runs/best_effort_lossy/summary.json"));
+  EXPECT_EQ(be_summary["fallback_actions"], rows["best_effort_lossy"]["fallback_actions"]);
   EXPECT_EQ(rows["clean"]["fallback_actions"], 0);
 
   // the tables: a header and one row per variant
