@@ -389,14 +389,14 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
                  run.string(), checkpoint, point.at.record.steps_used, exp.budget,
                  point.steps_after);
   }
-  std::unique_ptr<launch::Supervisor> team;  // one per attempt
+  std::unique_ptr<launch::Supervisor> attempt;  // one team per attempt
   launch::SupervisePolicy policy;
   launch::Outcome outcome;
   for (;;) {
     const std::vector<launch::ChildSpec> specs =
         ChildSpecs(opts, run, domain, security_dir, checkpoint);
-    team = std::make_unique<launch::Supervisor>();
-    launch::Supervisor& sup = *team;
+    attempt = std::make_unique<launch::Supervisor>();
+    launch::Supervisor& sup = *attempt;
     for (const launch::ChildSpec& spec : specs) {
       const std::size_t i = sup.Start(spec);
       spdlog::info("launch: started {} (pid {}), log {}", spec.name, sup.result(i).pid,
@@ -450,7 +450,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
         max_restarts, checkpoint, point.at.record.steps_used, point.steps_after,
         point.reports_after);
   }
-  const launch::Supervisor& sup = *team;
+  const launch::Supervisor& sup = *attempt;
   if (capture) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last packets
     spdlog::info("launch: captured {} frames", capture->Stop());

@@ -100,8 +100,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"search_rescue", "random_perturb", "none"},
                       Case{"mapping", "obs_norm", "none"}, Case{"warehouse", "local_ft", "none"},
                       Case{"mapping", "shared", "none"}),
-    [](const ::testing::TestParamInfo<Case>& info) {
-      return std::string(info.param.env) + "_" + info.param.method + "_" + info.param.ablation;
+    [](const ::testing::TestParamInfo<Case>& p) {
+      return std::string(p.param.env) + "_" + p.param.method + "_" + p.param.ablation;
     });
 
 TEST(ResumeErrors, ADamagedRobotCheckpointIsNamed) {
