@@ -44,6 +44,10 @@ struct RunOptions {
   /// the experiment overrides of these flags (those left empty keep the config's values)
   config::Overrides ToOverrides() const;
 };
+/// Whether any flag that shapes the experiment (config file, env, level, stress, seed, method,
+/// ablation, budget, checkpoint, max batch, checkpoint interval) or --overwrite was given:
+/// `--resume` takes none of them.
+bool AnyExperimentFlag(const RunOptions& run);
 /// `dcada run`: one budgeted experiment in this process; writes DIR/metadata.json,
 /// DIR/episodes.jsonl and DIR/summary.json (last) and prints the summary as one JSON line.
 int RunRun(const RunOptions& opts, std::ostream& out);

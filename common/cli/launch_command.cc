@@ -204,13 +204,9 @@ std::int64_t UnixMillis() {
 // the experiment flags that --resume does not take (it continues the recorded experiment)
 void RefuseExperimentFlags(const LaunchOptions& opts) {
   const RunOptions& r = opts.run;
-  const ExperimentFlags& e = r.experiment;
-  const bool any = !e.config_file.empty() || !e.env.empty() || !e.level.empty() ||
-                   !e.stress.empty() || e.seed || !r.method.empty() || !r.ablation.empty() ||
-                   r.budget || !r.checkpoint.empty() || r.max_batch || r.checkpoint_episodes ||
-                   !opts.transport.empty() || !opts.world_qos.empty() || !opts.team_qos.empty() ||
-                   !opts.logger_qos.empty() || opts.action_timeout_ms || opts.resend_ms ||
-                   r.overwrite || opts.omit_robot;
+  const bool any = AnyExperimentFlag(r) || !opts.transport.empty() || !opts.world_qos.empty() ||
+                   !opts.team_qos.empty() || !opts.logger_qos.empty() || opts.action_timeout_ms ||
+                   opts.resend_ms || opts.omit_robot;
   if (any) {
     throw std::invalid_argument(
         "--resume continues the experiment recorded in " +
