@@ -195,12 +195,6 @@ bool DiedBySignal(const launch::ChildResult& r) {
   return r.state == launch::ChildState::kSignaled && !r.stopped;
 }
 
-std::int64_t UnixMillis() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 // the experiment flags that --resume does not take (it continues the recorded experiment)
 void RefuseExperimentFlags(const LaunchOptions& opts) {
   const RunOptions& r = opts.run;
@@ -430,7 +424,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     r["pid"] = dead.pid;
     r["signal"] = launch::SignalName(dead.term_signal);
     r["detected_unix_ms"] = detected;
-    r["restarted_unix_ms"] = UnixMillis();  // the others stopped; the new team starts now
+    r["restarted_unix_ms"] = launch::UnixMillis();  // the others stopped; the new team starts now
     r["resumed_from_checkpoint"] = checkpoint;
     r["steps_at_checkpoint"] = point.at.record.steps_used;
     r["rollouts_redone"] = point.reports_after;

@@ -14,6 +14,12 @@
 #include <thread>
 
 namespace dcada::launch {
+
+std::int64_t UnixMillis() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 namespace {
 
 double Seconds(const timeval& t) {
@@ -183,9 +189,7 @@ bool Supervisor::Reap(Child* child, bool block) {
   res.max_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
   res.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - child->started).count();
-  res.reaped_unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                           std::chrono::system_clock::now().time_since_epoch())
-                           .count();
+  res.reaped_unix_ms = UnixMillis();
   // whatever the child left in its group goes with it
   ::kill(-res.pid, SIGKILL);
   return true;

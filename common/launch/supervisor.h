@@ -42,6 +42,9 @@ struct ChildResult {
   std::string Describe() const;
 };
 
+/// The system clock now, in milliseconds since the epoch (for records other tools compare).
+std::int64_t UnixMillis();
+
 /// Starts child processes and reaps them, without any policy: each child runs in a process
 /// group of its own (so a terminal's Ctrl-C reaches only the supervising process, which then
 /// stops the children in order), with stdin from /dev/null, stdout and stderr to its log, and

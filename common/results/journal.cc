@@ -104,12 +104,11 @@ JournalCheckpoint CheckpointFromJson(const Json& j) {
 }
 
 // the complete lines of a JSON Lines file (a torn last line, from a kill, is not one)
-std::vector<Json> ReadLines(const fs::path& file, std::uint64_t max_bytes = UINT64_MAX) {
+std::vector<Json> ReadLines(const fs::path& file) {
   std::vector<Json> lines;
   std::ifstream in(file, std::ios::binary);
   if (!in) return lines;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.size() > max_bytes) text.resize(max_bytes);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t pos = 0;
   int number = 0;
   while (pos < text.size()) {

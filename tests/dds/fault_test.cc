@@ -20,25 +20,12 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using test::Child;
-using test::CommandLine;
 using test::Dcada;
 using test::ProcessesMentioning;
 using test::ReadFile;
 using test::RunFlags;
 using test::TempDir;
-
-// the pid of the run's process whose command line holds `marker`, once the run has started
-pid_t WhenRunning(const fs::path& run, const std::string& marker, Child* launcher) {
-  const auto deadline = Clock::now() + 60s;
-  while (ReadFile(run / "logs" / "coordinator.log").find("starting the run") == std::string::npos &&
-         Clock::now() < deadline && launcher->running()) {
-    std::this_thread::sleep_for(20ms);
-  }
-  for (const pid_t p : ProcessesMentioning(run.string())) {
-    if (CommandLine(p).find(marker) != std::string::npos) return p;
-  }
-  return -1;
-}
+using test::WhenRunning;
 
 TEST(Fault, ARobotStoppedForFiveSecondsIsNamedAndTheRunEndsAsUndisturbed) {
   TempDir tmp;

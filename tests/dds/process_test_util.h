@@ -95,6 +95,21 @@ class Child {
   std::filesystem::path log_;
 };
 
+// the pid of the run's process whose command line holds `marker` (e.g. "--robot 2"), once the
+// coordinator has started the run in `run` (up to 60 s, while the launcher runs); -1 if none
+inline pid_t WhenRunning(const std::filesystem::path& run, const std::string& marker,
+                         Child* launcher) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (ReadFile(run / "logs" / "coordinator.log").find("starting the run") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline && launcher->running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (const pid_t p : ProcessesMentioning(run.string())) {
+    if (CommandLine(p).find(marker) != std::string::npos) return p;
+  }
+  return -1;
+}
+
 inline std::vector<std::string> RunFlags(const std::string& method, const std::string& budget) {
   return {"--env", "mapping", "--level", "H3",       "--method",
           method,  "--seed",  "3",       "--budget", budget};

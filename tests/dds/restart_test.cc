@@ -24,12 +24,12 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using test::Child;
-using test::CommandLine;
 using test::Dcada;
 using test::ProcessesMentioning;
 using test::ReadFile;
 using test::RunFlags;
 using test::TempDir;
+using test::WhenRunning;
 
 constexpr const char* kBudget = "60000";
 
@@ -39,19 +39,6 @@ std::string Deterministic(const fs::path& dir) {
   j.erase("wall_seconds");
   j.erase("steps_per_second");
   return j.dump(1);
-}
-
-// the pid of the run's process whose command line holds `marker`, once the run has started
-pid_t WhenRunning(const fs::path& run, const std::string& marker, Child* launcher) {
-  const auto deadline = Clock::now() + 60s;
-  while (ReadFile(run / "logs" / "coordinator.log").find("starting the run") == std::string::npos &&
-         Clock::now() < deadline && launcher->running()) {
-    std::this_thread::sleep_for(10ms);
-  }
-  for (const pid_t p : ProcessesMentioning(run.string())) {
-    if (CommandLine(p).find(marker) != std::string::npos) return p;
-  }
-  return -1;
 }
 
 class RestartTest : public ::testing::Test {
@@ -83,9 +70,7 @@ class RestartTest : public ::testing::Test {
     ASSERT_GT(victim, 0) << launcher.log();
     std::this_thread::sleep_for(delay);
     ASSERT_EQ(::kill(victim, SIGKILL), 0);
-    const auto killed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                               std::chrono::system_clock::now().time_since_epoch())
-                               .count();
+    const std::int64_t killed_ms = launch::UnixMillis();
     ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
     EXPECT_EQ(ReadFile(run / "episodes.jsonl"), ReadFile(Reference() / "episodes.jsonl"));
     EXPECT_EQ(Deterministic(run), Deterministic(Reference()));

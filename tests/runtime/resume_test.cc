@@ -45,6 +45,18 @@ struct Case {
 
 class ResumeTest : public ::testing::TestWithParam<Case> {};
 
+// runs e with its journal into dir and stops it after `after` rollouts
+void RunAndStopAfter(const config::Experiment& e, const nn::Policy& policy, const fs::path& dir,
+                     int after) {
+  RunCallbacks stop;
+  int rollouts = 0;
+  stop.on_progress = [&](const RunProgress& p) { rollouts = static_cast<int>(p.rollouts); };
+  stop.stop_requested = [&] { return rollouts >= after; };
+  JournalOptions write;
+  write.write = true;
+  EXPECT_THROW(RunExperiment(e, policy, dir, stop, {}, write), RunInterrupted);
+}
+
 config::Experiment Experiment(const Case& c) {
   config::Experiment e = SmallExperiment(c.env, c.method, c.ablation, 9000, 60, 7);
   e.checkpoint_episodes = 2;
@@ -71,11 +83,7 @@ TEST_P(ResumeTest, StoppedAnywhereAndResumedEndsIdentical) {
   for (const int stop_at : {1, 9, 23, 40}) {
     SCOPED_TRACE("stopped after rollout " + std::to_string(stop_at));
     const fs::path dir = tmp.path() / ("stopped" + std::to_string(stop_at));
-    RunCallbacks stop;
-    int rollouts = 0;
-    stop.on_progress = [&](const RunProgress& p) { rollouts = static_cast<int>(p.rollouts); };
-    stop.stop_requested = [&] { return rollouts >= stop_at; };
-    EXPECT_THROW(RunExperiment(e, policy, dir, stop, {}, write), RunInterrupted);
+    RunAndStopAfter(e, policy, dir, stop_at);
     EXPECT_FALSE(fs::exists(dir / "summary.json"));
     // a second stop, later, from the resumed run
     RunCallbacks again;
@@ -109,13 +117,7 @@ TEST(ResumeErrors, ADamagedRobotCheckpointIsNamed) {
   const nn::Policy policy = TestPolicy(e);
   TempDir tmp;
   const fs::path dir = tmp.path() / "run";
-  RunCallbacks stop;
-  int rollouts = 0;
-  stop.on_progress = [&](const RunProgress& p) { rollouts = static_cast<int>(p.rollouts); };
-  stop.stop_requested = [&] { return rollouts >= 30; };
-  JournalOptions write;
-  write.write = true;
-  EXPECT_THROW(RunExperiment(e, policy, dir, stop, {}, write), RunInterrupted);
+  RunAndStopAfter(e, policy, dir, 30);
   const results::ResumePoint p = results::FindResumePoint(dir, 4);
   ASSERT_GT(p.at.record.index, 0U);
   const fs::path file = core::RobotCheckpointFile(dir, 2, p.at.record.index);
@@ -141,13 +143,7 @@ TEST(ResumeErrors, AnotherRunsJournalIsRefused) {
   const nn::Policy policy = TestPolicy(e);
   TempDir tmp;
   const fs::path dir = tmp.path() / "run";
-  RunCallbacks stop;
-  int rollouts = 0;
-  stop.on_progress = [&](const RunProgress& p) { rollouts = static_cast<int>(p.rollouts); };
-  stop.stop_requested = [&] { return rollouts >= 30; };
-  JournalOptions write;
-  write.write = true;
-  EXPECT_THROW(RunExperiment(e, policy, dir, stop, {}, write), RunInterrupted);
+  RunAndStopAfter(e, policy, dir, 30);
   JournalOptions resume;
   resume.resume = true;
   try {
