@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <map>
 #include <utility>
 
@@ -79,6 +80,7 @@ class CoordinatorNode : internal::NodeBase {
     // a failure reported before the senders were checked counts only now that they are
     if (!early_failure_.empty()) {
       Fail(early_failure_);
+      TellOthers(internal::kControlAbort);
       Abort();
     }
     // from here on a process that stops showing signs of life is named, and fails the run
@@ -228,6 +230,16 @@ class CoordinatorNode : internal::NodeBase {
       return;
     }
     peers_[{s.role, s.robot}] = s;
+    const std::string mismatch = IdentityMismatch(s);
+    if (!mismatch.empty()) {
+      // refused before the run starts (it waits for every process's ready status)
+      if (locked_) {
+        Fail(mismatch);
+      } else if (early_failure_.empty()) {
+        early_failure_ = mismatch;
+      }
+      return;
+    }
     if (s.state == internal::kStateFailed) {
       const std::string failed =
           internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)";
@@ -237,6 +249,26 @@ class CoordinatorNode : internal::NodeBase {
         early_failure_ = failed;
       }
     }
+  }
+
+  // what is wrong when the process of `s` runs another experiment or policy than this one
+  std::string IdentityMismatch(const dcada_dds_ProcessStatus& s) const {
+    const std::string theirs_exp = internal::BytesToHex(s.experiment_sha256);
+    const std::string theirs_policy = internal::BytesToHex(s.policy_sha256);
+    const bool exp_differs = theirs_exp != options_.experiment_sha256;
+    const bool policy_differs = theirs_policy != options_.policy_sha256;
+    if (!exp_differs && !policy_differs) return "";
+    const std::string host(s.host, strnlen(s.host, sizeof s.host));
+    const auto shortened = [](const std::string& h) {
+      return h.empty() ? std::string("none") : h.substr(0, 12);
+    };
+    std::string what = exp_differs ? "experiment" : "policy checkpoint";
+    const std::string& mine = exp_differs ? options_.experiment_sha256 : options_.policy_sha256;
+    const std::string& theirs = exp_differs ? theirs_exp : theirs_policy;
+    return internal::NodeName(static_cast<Role>(s.role), s.robot) + " on host '" + host +
+           "' runs a different " + what + " (sha256 " + shortened(theirs) + "...) than the " +
+           "coordinator on host '" + options_.host + "' (sha256 " + shortened(mine) +
+           "...): every host needs the same experiment and checkpoint files; refusing to run";
   }
 
   void Flush() {

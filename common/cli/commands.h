@@ -56,8 +56,17 @@ int RunRun(const RunOptions& opts, std::ostream& out);
 inline constexpr const char* kDefaultSecurity = "sign";
 
 struct LaunchOptions {
-  RunOptions run;         ///< the experiment and the result directory, as for `dcada run`
-  std::string transport;  ///< Cyclone DDS XML profile (configs/transport/<name>.xml)
+  RunOptions run;  ///< the experiment and the result directory, as for `dcada run`
+  /// Cyclone DDS configuration: a profile (configs/transport/<name>.xml), a Cyclone XML file,
+  /// or env (CYCLONEDDS_URI); empty: the experiment's, or env when CYCLONEDDS_URI is set
+  std::string transport;
+  std::string interface;           ///< network interface (name or address); empty: the profile's
+  std::vector<std::string> peers;  ///< unicast discovery peers
+  std::string multicast;           ///< on or off; empty: the profile's
+  std::optional<int> max_message_size;
+  /// a launch plan (which roles run on which host) and this host's name in it
+  std::string plan;
+  std::string host;
   std::string world_qos;  ///< QoS profiles per channel (configs/transport/qos.pbtxt)
   std::string team_qos;
   std::string logger_qos;

@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -21,6 +23,7 @@
 #include "common/cli/subcommand.h"
 #include "common/core/atomic_file.h"
 #include "common/launch/domain.h"
+#include "common/launch/plan.h"
 #include "common/launch/run_dir.h"
 #include "common/launch/stop_signals.h"
 #include "common/launch/supervise.h"
@@ -53,10 +56,12 @@ std::string Executable(const fs::path& dir, const std::string& name) {
   return exe.string();
 }
 
-// the six processes of a run in start order: simulator, robots, coordinator (last)
+// the six processes of a run in start order: simulator, robots, coordinator (last); with a
+// plan, those of this host
 std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::path& run_dir,
                                           int domain, const fs::path& security_dir,
-                                          std::uint32_t resume_checkpoint) {
+                                          std::uint32_t resume_checkpoint,
+                                          const launch::PlanHost* host) {
   const fs::path bin = BinDir(opts);
   const fs::path run = fs::absolute(run_dir);
   const auto spec = [&](const std::string& name, const std::string& exe) {
@@ -73,17 +78,25 @@ std::vector<launch::ChildSpec> ChildSpecs(const LaunchOptions& opts, const fs::p
     if (resume_checkpoint > 0) {
       s.argv.insert(s.argv.end(), {"--resume-checkpoint", std::to_string(resume_checkpoint)});
     }
+    if (host != nullptr) s.argv.insert(s.argv.end(), {"--host", host->name});
     s.log_path = run / "logs" / (name + ".log");
     return s;
   };
-  std::vector<launch::ChildSpec> specs{spec("sim_server", "dcada_sim_server")};
+  const auto here = [&](const std::string& name) {
+    return host == nullptr ||
+           std::find(host->roles.begin(), host->roles.end(), name) != host->roles.end();
+  };
+  std::vector<launch::ChildSpec> specs;
+  if (here("sim_server")) specs.push_back(spec("sim_server", "dcada_sim_server"));
   for (int i = 0; i < kRobots; ++i) {
     if (opts.omit_robot && *opts.omit_robot == i) continue;
-    launch::ChildSpec robot = spec("robot" + std::to_string(i), "dcada_robot_agent");
+    const std::string name = "robot" + std::to_string(i);
+    if (!here(name)) continue;
+    launch::ChildSpec robot = spec(name, "dcada_robot_agent");
     robot.argv.insert(robot.argv.end(), {"--robot", std::to_string(i)});
     specs.push_back(std::move(robot));
   }
-  specs.push_back(spec("coordinator", "dcada_coordinator"));
+  if (here("coordinator")) specs.push_back(spec("coordinator", "dcada_coordinator"));
   return specs;
 }
 
@@ -154,17 +167,59 @@ void LogProcessTable(const launch::Supervisor& sup) {
   }
 }
 
-int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
-  constexpr int kParticipants = 2 + kRobots;
+// the domain id given: --domain, else DCADA_DOMAIN_ID, else the plan's; none: choose one
+std::optional<int> GivenDomain(const LaunchOptions& opts, const launch::LaunchPlan* plan,
+                               std::string* how) {
   if (opts.domain) {
+    *how = "--domain";
+    return opts.domain;
+  }
+  if (const char* env = std::getenv("DCADA_DOMAIN_ID"); env != nullptr && *env != '\0') {
+    *how = "DCADA_DOMAIN_ID";
+    int d = -1;
+    const std::string text(env);
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
+    if (ec != std::errc() || end != text.data() + text.size() || d < 0 ||
+        d > launch::kMaxDomainId) {
+      throw std::invalid_argument("DCADA_DOMAIN_ID=" + text + ": not a DDS domain id; allowed 0.." +
+                                  std::to_string(launch::kMaxDomainId) +
+                                  " (unset it to have a free one chosen)");
+    }
+    return d;
+  }
+  if (plan != nullptr && plan->domain) {
+    *how = "the plan's domain";
+    return plan->domain;
+  }
+  return std::nullopt;
+}
+
+int ChooseDomainId(const LaunchOptions& opts, const launch::LaunchPlan* plan,
+                   launch::DomainLock* lock) {
+  constexpr int kParticipants = 2 + kRobots;
+  std::string how;
+  const std::optional<int> given = GivenDomain(opts, plan, &how);
+  if (plan != nullptr && !given) {
+    throw std::invalid_argument(
+        "--plan " + plan->source.string() +
+        ": every host must use the same DDS domain id; set `domain` in the plan, "
+        "DCADA_DOMAIN_ID or --domain");
+  }
+  if (plan != nullptr) {
+    // the launchers of a plan's other hosts may share this machine and namespace (they hold
+    // the lock, their processes the ports): no lock, no port check
+    spdlog::info("launch: DDS domain {} from {} (shared by the plan's hosts)", *given, how);
+    return *given;
+  }
+  if (given) {
     // a given id in use is an error: the runs would meet (and fail on each other's writers)
-    const int d = *opts.domain;
+    const int d = *given;
     const fs::path dir = launch::DefaultLockDir();
     std::optional<launch::DomainLock> held = launch::DomainLock::TryAcquire(dir, d);
     if (!held) {
       const std::optional<long> pid = launch::DomainLock::HolderPid(dir, d);
       throw std::invalid_argument(
-          "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+          how + " " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
           " is in use by another dcada launch (" +
           (pid ? "pid " + std::to_string(*pid) : std::string("pid unknown")) + ", holding " +
           launch::DomainLockFile(dir, d).string() + "); omit --domain to have a free one chosen");
@@ -172,7 +227,7 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
     if (!launch::DomainPortsFree(d, kParticipants)) {
       if (!opts.share_domain) {
         throw std::invalid_argument(
-            "--domain " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
+            how + " " + std::to_string(d) + ": DDS domain " + std::to_string(d) +
             " is in use (its RTPS ports are bound by another process on this machine); omit "
             "--domain to have a free one chosen, or pass --share-domain if its other "
             "participants are expected");
@@ -180,6 +235,7 @@ int ChooseDomainId(const LaunchOptions& opts, launch::DomainLock* lock) {
       spdlog::warn("launch: DDS domain {} has other participants (--share-domain)", d);
     }
     *lock = std::move(*held);
+    if (how != "--domain") spdlog::info("launch: DDS domain {} from {}", d, how);
     return d;
   }
   launch::DomainChoice choice = launch::ChooseDomain();
@@ -200,7 +256,8 @@ void RefuseExperimentFlags(const LaunchOptions& opts) {
   const RunOptions& r = opts.run;
   const bool any = AnyExperimentFlag(r) || !opts.transport.empty() || !opts.world_qos.empty() ||
                    !opts.team_qos.empty() || !opts.logger_qos.empty() || opts.action_timeout_ms ||
-                   opts.resend_ms || opts.omit_robot;
+                   opts.resend_ms || opts.omit_robot || !opts.interface.empty() ||
+                   !opts.peers.empty() || !opts.multicast.empty() || opts.max_message_size;
   if (any) {
     throw std::invalid_argument(
         "--resume continues the experiment recorded in " +
@@ -213,6 +270,35 @@ void RefuseExperimentFlags(const LaunchOptions& opts) {
   }
 }
 
+// the experiment file: --config, else the plan's
+std::optional<fs::path> LaunchConfigPath(const LaunchOptions& opts,
+                                         const std::optional<launch::LaunchPlan>& plan) {
+  std::optional<fs::path> path = opts.run.experiment.ConfigPath();
+  if (!path && plan) path = plan->experiment;
+  return path;
+}
+
+config::Overrides PlanOverrides(const LaunchOptions& opts,
+                                const std::optional<launch::LaunchPlan>& plan,
+                                const launch::PlanHost* host) {
+  config::Overrides o = LaunchOverrides(opts);
+  if (plan) {
+    if (!o.transport) o.transport = plan->transport;
+    if (!o.peers && !plan->peers.empty()) o.peers = plan->peers;
+    if (!o.multicast && !plan->multicast.empty()) o.multicast = plan->multicast;
+    if (!o.interface && host != nullptr && !host->interface.empty()) o.interface = host->interface;
+  }
+  // CYCLONEDDS_URI is honoured as Cyclone DDS users expect, unless a transport is chosen here
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (!o.transport && uri != nullptr && *uri != '\0') {
+    o.transport = std::string(config::kEnvProfile);
+    spdlog::info(
+        "launch: CYCLONEDDS_URI is set: the processes take their Cyclone DDS configuration from "
+        "it (transport 'env'; --transport chooses another)");
+  }
+  return o;
+}
+
 }  // namespace
 
 config::Overrides LaunchOverrides(const LaunchOptions& opts) {
@@ -223,6 +309,10 @@ config::Overrides LaunchOverrides(const LaunchOptions& opts) {
   if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
   o.action_timeout_ms = opts.action_timeout_ms;
   o.resend_ms = opts.resend_ms;
+  if (!opts.interface.empty()) o.interface = opts.interface;
+  if (!opts.peers.empty()) o.peers = opts.peers;
+  if (!opts.multicast.empty()) o.multicast = opts.multicast;
+  o.max_message_size = opts.max_message_size;
   return o;
 }
 
@@ -250,7 +340,28 @@ Subcommand RegisterLaunch(CLI::App& app) {
     return text;
   };
   cmd->add_option("--transport", opts->transport,
-                  "Cyclone DDS profile: " + join(config::TransportProfileNames()));
+                  "Cyclone DDS configuration: a profile (" + join(config::TransportProfileNames()) +
+                      "), a Cyclone XML file (*.xml) or env (CYCLONEDDS_URI, the default when "
+                      "it is set); dcada adds only the settings below and its discovery "
+                      "headroom, and logs them (docs/DISTRIBUTED.md)");
+  cmd->add_option("--interface", opts->interface,
+                  "network interface (name or IPv4 address) for every process of this host; "
+                  "with a profile that does not pin one (udp, a file, env)");
+  cmd->add_option("--peer", opts->peers,
+                  "unicast discovery peer (address or host name; repeat it for every host)");
+  cmd->add_option("--multicast", opts->multicast,
+                  "multicast discovery and data: on or off (default: the profile's; off needs "
+                  "--peer)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--max-message-size", opts->max_message_size,
+                  "Cyclone's MaxMessageSize in bytes (default: the profile's; with --interface "
+                  "its MTU less 28, so that no datagram is IP-fragmented)")
+      ->check(WholeNumberIn(1400, 65000));
+  cmd->add_option("--plan", opts->plan,
+                  "a launch plan (protobuf text: which roles run on which host; "
+                  "docs/DISTRIBUTED.md §Across hosts): start the roles of --host only")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--host", opts->host, "with --plan: the plan's name of this host");
   const std::string qos = join(config::QosProfileNames());
   cmd->add_option("--qos", opts->world_qos, "QoS profile of the world channel: " + qos);
   cmd->add_option("--team-qos", opts->team_qos, "QoS profile of the team channel");
@@ -263,7 +374,9 @@ Subcommand RegisterLaunch(CLI::App& app) {
                   "answer them again (0: never); with a best-effort world channel a lost sample "
                   "then costs this instead of a fallback (docs/WIRE.md)")
       ->check(NonNegative());
-  cmd->add_option("--domain", opts->domain, "DDS domain id (default: one free on this machine)")
+  cmd->add_option("--domain", opts->domain,
+                  "DDS domain id (default: DCADA_DOMAIN_ID, the plan's, else one free on this "
+                  "machine in 0..101, below the ephemeral ports)")
       ->check(WholeNumberIn(0, launch::kMaxDomainId));
   cmd->add_flag("--share-domain", opts->share_domain,
                 "with --domain: other participants on it are expected (an observer, a test's "
@@ -321,9 +434,34 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     throw std::invalid_argument("--resume " + opts.resume + ": " + recorded.string() +
                                 " is missing: not the directory of a dcada launch");
   }
-  const config::Experiment exp =
-      resume ? config::LoadExperiment(recorded, {})
-             : config::LoadExperiment(opts.run.experiment.ConfigPath(), LaunchOverrides(opts));
+  // a plan: this host's roles, the plan's experiment file and transport
+  std::optional<launch::LaunchPlan> plan;
+  const launch::PlanHost* host = nullptr;
+  if (!opts.plan.empty()) {
+    if (resume) {
+      throw std::invalid_argument(
+          "--plan with --resume: a run across hosts cannot be resumed yet (docs/DISTRIBUTED.md "
+          "§Across hosts); start it again");
+    }
+    plan = launch::LoadLaunchPlan(opts.plan);
+    if (opts.host.empty()) {
+      std::string names;
+      for (const launch::PlanHost& h : plan->hosts) names += (names.empty() ? "" : ", ") + h.name;
+      throw std::invalid_argument("--plan needs --host NAME, the host this is: one of " + names);
+    }
+    host = &plan->Host(opts.host);
+    if (opts.security != "off" && opts.security_dir.empty()) {
+      throw std::invalid_argument(
+          "--plan with DDS Security '" + opts.security +
+          "': every host needs the same identities; run `dcada security init DIR` once, copy DIR "
+          "to every host and pass --security-dir DIR (or --security off)");
+    }
+  } else if (!opts.host.empty()) {
+    throw std::invalid_argument("--host names a host of a launch plan: give --plan FILE too");
+  }
+  const config::Experiment exp = resume ? config::LoadExperiment(recorded, {})
+                                        : config::LoadExperiment(LaunchConfigPath(opts, plan),
+                                                                 PlanOverrides(opts, plan, host));
   // (the checkpoint is loaded to check it, then dropped: each robot loads its own copy)
   const std::string policy_source =
       ResolvePolicy(exp, PolicyChoice::kCheckpoint, !opts.run.checkpoint.empty()).description;
@@ -335,7 +473,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     return 0;
   }
   launch::DomainLock domain_lock;
-  const int domain = ChooseDomainId(opts, &domain_lock);
+  const int domain = ChooseDomainId(opts, plan ? &*plan : nullptr, &domain_lock);
   // the run directory is this run's until it ends: refused when it holds an earlier run's
   // results (unless --overwrite or --resume) or another run holds it
   const launch::RunDirClaim claim(run, opts.run.overwrite, resume ? "--resume" : "--out", resume);
@@ -368,7 +506,9 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   // start and supervise; Ctrl-C and SIGTERM stop the children in order. A process that dies
   // by a signal restarts the run from its newest checkpoint (docs/FAULTS.md §Restart)
   const launch::StopSignals signals;
-  const int max_restarts = opts.max_restarts.value_or(exp.transport.restarts_per_process);
+  // (across hosts a restart would need every host's launcher: none, docs/DISTRIBUTED.md)
+  const int max_restarts =
+      plan ? 0 : opts.max_restarts.value_or(exp.transport.restarts_per_process);
   std::map<std::string, int> restarts_of;
   int restarts = 0;
   std::uint32_t checkpoint = 0;
@@ -384,7 +524,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   launch::Outcome outcome;
   for (;;) {
     const std::vector<launch::ChildSpec> specs =
-        ChildSpecs(opts, run, domain, security_dir, checkpoint);
+        ChildSpecs(opts, run, domain, security_dir, checkpoint, host);
     attempt = std::make_unique<launch::Supervisor>();
     launch::Supervisor& sup = *attempt;
     for (const launch::ChildSpec& spec : specs) {
@@ -446,8 +586,24 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     spdlog::info("launch: captured {} frames", capture->Stop());
   }
 
-  // a run is finished only with summary.json from the coordinator
+  // a run is finished only with summary.json from the coordinator; a host without it is done
+  // when its processes are
   std::string message = launch::Explain(outcome, sup, policy);
+  if (host != nullptr &&
+      std::find(host->roles.begin(), host->roles.end(), "coordinator") == host->roles.end()) {
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    WriteProcessesJson(run, sup, domain, opts.security, launch::OutcomeName(outcome.kind), message,
+                       secs, restarts);
+    LogProcessTable(sup);
+    if (!outcome.ok()) {
+      spdlog::error("launch: host {} failed: {}", host->name, message);
+      return outcome.kind == launch::Outcome::Kind::kInterrupted ? 128 + outcome.signal : 1;
+    }
+    spdlog::info("launch: host {} done in {:.1f} s; the results are on the coordinator's host '{}'",
+                 host->name, secs, plan->HostOf("coordinator").name);
+    return 0;
+  }
   const fs::path summary_file = run / "summary.json";
   const bool summary_ok = outcome.ok() && fs::exists(summary_file);
   if (outcome.ok() && !summary_ok) {

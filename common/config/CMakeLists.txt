@@ -12,7 +12,8 @@ set(DCADA_EMBEDDED_CONFIGS
   configs/transport/loopback.xml
   configs/transport/lossy_1.xml
   configs/transport/lossy_5.xml
-  configs/transport/lossy_20.xml)
+  configs/transport/lossy_20.xml
+  configs/transport/udp.xml)
 dcada_embed_files("${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc" ${DCADA_EMBEDDED_CONFIGS})
 
 add_library(dcada_config
@@ -22,6 +23,7 @@ add_library(dcada_config
   checkpoint.cc
   internal/checker.cc
   internal/convert.cc
+  internal/cyclone_fields.cc
   internal/embedded_tables.cc
   internal/locator.cc
   internal/method_fields.cc

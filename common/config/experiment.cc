@@ -41,6 +41,13 @@ schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   if (o.logger_qos) c.mutable_transport()->set_logger_qos(*o.logger_qos);
   if (o.action_timeout_ms) c.mutable_transport()->set_action_timeout_ms(*o.action_timeout_ms);
   if (o.resend_ms) c.mutable_transport()->set_resend_ms(*o.resend_ms);
+  if (o.interface) c.mutable_transport()->set_interface(*o.interface);
+  if (o.peers) {
+    c.mutable_transport()->clear_peer();
+    for (const std::string& p : *o.peers) c.mutable_transport()->add_peer(p);
+  }
+  if (o.multicast) c.mutable_transport()->set_multicast(*o.multicast);
+  if (o.max_message_size) c.mutable_transport()->set_max_message_size(*o.max_message_size);
   return c;
 }
 
@@ -205,6 +212,16 @@ std::string ExperimentToText(const Experiment& experiment) {
   std::string text;
   google::protobuf::TextFormat::PrintToString(c, &text);
   return "# resolved experiment (dcada.schema.ExperimentConfig)\n" + text;
+}
+
+std::string ExperimentIdentityText(const Experiment& experiment) {
+  Experiment shared = experiment;
+  shared.transport.profile.clear();
+  shared.transport.interface.clear();
+  shared.transport.peers.clear();
+  shared.transport.multicast.clear();
+  shared.transport.max_message_size = 0;
+  return ExperimentToText(shared);
 }
 
 }  // namespace dcada::config

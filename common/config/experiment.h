@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/config/method_params.h"
 #include "common/config/transport.h"
@@ -59,6 +60,11 @@ struct Overrides {
   std::optional<std::string> logger_qos;
   std::optional<double> action_timeout_ms;
   std::optional<double> resend_ms;
+  // the Cyclone DDS configuration (--interface, --peer, --multicast, --max-message-size)
+  std::optional<std::string> interface;
+  std::optional<std::vector<std::string>> peers;
+  std::optional<std::string> multicast;
+  std::optional<int> max_message_size;
 };
 
 /// Resolves a run: the embedded configs/experiments/default.pbtxt, then `file` (field-wise;
@@ -72,6 +78,11 @@ Experiment LoadExperiment(const std::optional<std::filesystem::path>& file,
 /// The same with the user config given as text; `source` names it in error messages.
 Experiment LoadExperimentText(std::string_view text, std::string_view source,
                               const Overrides& overrides = {});
+
+/// What every process of a run must agree on: ExperimentToText without the settings that may
+/// differ between hosts (the Cyclone DDS profile, interface, peers, multicast and maximum
+/// message size); its SHA-256 is compared across hosts at start-up.
+std::string ExperimentIdentityText(const Experiment& experiment);
 
 /// The complete resolved config as protobuf text (dcada.schema.ExperimentConfig), for run
 /// metadata: LoadExperimentText of it gives back an equal Experiment.

@@ -116,7 +116,7 @@ namespace internal {
 
 TransportParams ResolveTransport(const Checker& c) {
   TransportParams t;
-  t.profile = c.OneOf("profile", TransportProfileNames());
+  ResolveCyclone(c, &t);
   t.world = LoadQosProfile(c.OneOf("world_qos", QosProfileNames()));
   t.team = LoadQosProfile(c.OneOf("team_qos", QosProfileNames()));
   t.logger = LoadQosProfile(c.OneOf("logger_qos", QosProfileNames()));
@@ -153,7 +153,7 @@ TransportParams ResolveTransport(const Checker& c) {
 
 schema::TransportConfig TransportToProto(const TransportParams& t) {
   schema::TransportConfig p;
-  p.set_profile(t.profile);
+  CycloneToProto(t, &p);
   p.set_world_qos(t.world.name);
   p.set_team_qos(t.team.name);
   p.set_logger_qos(t.logger.name);

@@ -28,7 +28,17 @@ enum class Fallback { kZero, kHold };
 
 /// The `transport` section of an experiment: used by the distributed runtime only.
 struct TransportParams {
-  std::string profile;  ///< Cyclone DDS XML profile configs/transport/<profile>.xml
+  /// The Cyclone DDS configuration: a shipped profile's name (configs/transport/<name>.xml),
+  /// the path of a user's Cyclone XML file (ending in .xml), or "env": the CYCLONEDDS_URI of
+  /// each process's environment (docs/DISTRIBUTED.md §Transport configuration)
+  std::string profile;
+  /// the network interface (name or address) to use; empty: the profile's
+  std::string interface;
+  std::vector<std::string> peers;  ///< unicast discovery peers added to the profile's
+  std::string multicast;           ///< "on", "off" or empty: the profile's
+  /// Cyclone's MaxMessageSize in bytes; 0: the profile's, or for a chosen interface its MTU less
+  /// the IPv4 and UDP headers, so that no datagram is IP-fragmented
+  int max_message_size = 0;
   QosProfile world, team, logger;
   double action_timeout_ms = 0;  ///< 0: wait for every action (up to robot_timeout_s)
   /// the simulator sends a step's observations again to the robots whose actions are this
@@ -51,6 +61,14 @@ struct TransportParams {
   int restarts_per_process = 3;
   bool operator==(const TransportParams&) const = default;
 };
+
+/// The transport profile that takes the Cyclone DDS configuration from each process's
+/// CYCLONEDDS_URI.
+inline constexpr std::string_view kEnvProfile = "env";
+/// True for a profile that names a user's Cyclone DDS XML file (ends in .xml).
+bool IsTransportFile(std::string_view profile);
+/// True for a shipped profile that pins its network interface (the loopback ones).
+bool ProfilePinsInterface(std::string_view profile);
 
 /// Names of the shipped Cyclone DDS profiles (configs/transport/*.xml), sorted.
 std::vector<std::string> TransportProfileNames();

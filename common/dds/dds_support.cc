@@ -85,7 +85,9 @@ QosPtr SecurityQos(const std::filesystem::path& dir, const std::string& identity
 Participant::Participant(std::uint32_t domain_id, std::string_view profile_xml,
                          const dds_qos_t* qos) {
   const std::string xml(profile_xml);
-  domain_ = Entity(Check(dds_create_domain(domain_id, xml.c_str()), "creating the DDS domain"));
+  domain_ = Entity(Check(dds_create_domain(domain_id, xml.c_str()),
+                         "creating the DDS domain (Cyclone's log above says what in its "
+                         "configuration it rejected: an interface not on this host, a bad file)"));
   const dds_entity_t p = dds_create_participant(domain_id, qos, nullptr);
   if (p < 0 && qos != nullptr) {
     throw std::runtime_error(std::string("creating the DDS participant with DDS Security: ") +

@@ -26,6 +26,12 @@ struct NodeOptions {
   std::string command_line;
   /// a restarted or resumed run: continue from this checkpoint of run_dir's journal (0: start)
   std::uint32_t resume_checkpoint = 0;
+  /// the host this process runs on (dcada launch --host; default: the machine's host name)
+  std::string host;
+  /// SHA-256 (hex) of config::ExperimentIdentityText and the checkpoint's content hash (empty:
+  /// no checkpoint): what every process of the run must share
+  std::string experiment_sha256;
+  std::string policy_sha256;
 };
 
 /// What a node's writers of one topic sent (docs/WIRE.md, "Application counts").

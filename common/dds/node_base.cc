@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
+#include "common/dds/domain_config.h"
 #include "common/dds/stop_signal.h"
 #include "common/protocol/topics.h"
 
@@ -48,6 +50,40 @@ std::string TopicName(dds_entity_t topic) {
 
 }  // namespace
 
+void HexToBytes(std::string_view hex, std::uint8_t (&out)[32]) {
+  std::fill(std::begin(out), std::end(out), std::uint8_t{0});
+  const auto nibble = [](char ch) -> int {
+    if (ch >= '0' && ch <= '9') return ch - '0';
+    if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+    return -1;
+  };
+  for (std::size_t i = 0; i + 1 < hex.size() && i / 2 < sizeof out; i += 2) {
+    const int hi = nibble(hex[i]);
+    const int lo = nibble(hex[i + 1]);
+    if (hi < 0 || lo < 0) return;
+    out[i / 2] = static_cast<std::uint8_t>(hi * 16 + lo);
+  }
+}
+
+std::string BytesToHex(const std::uint8_t (&bytes)[32]) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string hex;
+  bool any = false;
+  for (const std::uint8_t b : bytes) {
+    hex.push_back(kDigits[b >> 4]);
+    hex.push_back(kDigits[b & 15]);
+    any = any || b != 0;
+  }
+  return any ? hex : "";
+}
+
+std::string DomainText(const config::TransportParams& transport, const std::string& node,
+                       std::uint32_t domain) {
+  const DomainConfig c = MakeDomainConfig(transport, std::getenv("CYCLONEDDS_URI"));
+  spdlog::info("{}: DDS domain {} from {}", node, domain, DescribeDomainConfig(c));
+  return c.text;
+}
+
 Clock::duration Seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
@@ -57,7 +93,7 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       transport_(options.experiment.transport),
       role_(role),
       name_(NodeName(role, options.robot)),
-      participant_(options.domain, config::TransportProfileXml(transport_.profile),
+      participant_(options.domain, DomainText(transport_, name_, options.domain),
                    SecurityQos(options.security_dir, ProcessName(role, options.robot)).get()),
       runner_(participant_.get()),
       world_qos_(MakeQos(transport_.world)),
@@ -245,6 +281,9 @@ void NodeBase::PublishStatus(std::uint8_t state) {
   s.rtt_p50_us = c.rtt_p50_us;
   s.rtt_p99_us = c.rtt_p99_us;
   s.rtt_max_us = c.rtt_max_us;
+  options_.host.copy(s.host, sizeof s.host - 1);
+  HexToBytes(options_.experiment_sha256, s.experiment_sha256);
+  HexToBytes(options_.policy_sha256, s.policy_sha256);
   status_writer_->Write(&s);
 }
 

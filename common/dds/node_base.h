@@ -5,9 +5,11 @@
 // ends the run.
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/dds/dds_support.h"
@@ -31,6 +33,16 @@ inline constexpr std::uint8_t kControlAbort = 2;
 std::string NodeName(Role role, int robot);
 /// The process's file name: "sim_server", "robot2", "coordinator" (protocol/topics.h).
 std::string ProcessName(Role role, int robot);
+
+/// The Cyclone DDS configuration of the run's domain for `transport` (domain_config.h), logged
+/// with what dcada adds to the profile.
+std::string DomainText(const config::TransportParams& transport, const std::string& node,
+                       std::uint32_t domain);
+
+/// A SHA-256 as 64 lowercase hex digits into 32 bytes (zeros for an empty or invalid text), and
+/// back (empty for zeros).
+void HexToBytes(std::string_view hex, std::uint8_t (&out)[32]);
+std::string BytesToHex(const std::uint8_t (&bytes)[32]);
 
 /// A duration in seconds as the clock's duration.
 Clock::duration Seconds(double s);

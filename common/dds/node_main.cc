@@ -12,6 +12,8 @@
 #include "common/dds/node.h"
 #include "common/dds/node_base.h"
 #include "common/dds/stop_signal.h"
+#include "common/policy/policy_source.h"
+#include "common/security/pki.h"
 
 namespace dcada::dds {
 namespace {
@@ -55,6 +57,12 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c) {
           {"topics", TopicsJson(c)}};
 }
 
+std::string HostName() {
+  char name[256] = {0};
+  if (::gethostname(name, sizeof name - 1) != 0) return "localhost";
+  return name;
+}
+
 }  // namespace
 
 int NodeMain(int argc, char** argv, Role role, NodeRun run) {
@@ -84,6 +92,10 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
                  "continue the run of --run-dir from this checkpoint of its journal (0: from the "
                  "start; the launcher chooses it, docs/FAULTS.md)")
       ->check(CLI::Range(0U, 1000000000U));
+  app.add_option("--host", options.host,
+                 "the name of the host this process runs on, as the launch plan names it "
+                 "(default: the machine's host name); the coordinator names it when the "
+                 "process's experiment or policy differs from its own");
   app.add_option("--log-level", log_level, "stderr log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   // --help exits 0; a usage error exits 2 (the documented status)
@@ -112,6 +124,13 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   int status = 0;
   try {
     options.experiment = config::LoadExperiment(config_path);
+    if (options.host.empty()) options.host = HostName();
+    options.experiment_sha256 =
+        security::Sha256Hex(config::ExperimentIdentityText(options.experiment));
+    options.policy_sha256 = policy::CheckpointContentHash(options.experiment);
+    proc["host"] = options.host;
+    proc["experiment_sha256"] = options.experiment_sha256;
+    proc["policy_sha256"] = options.policy_sha256;
     const NodeCounters counters = run(options);
     proc["status"] = "ok";
     proc["counters"] = CountersJson(counters);

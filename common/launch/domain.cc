@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -50,7 +51,10 @@ bool DomainPortsFree(int domain, int participants) {
 }
 
 std::filesystem::path DomainLockFile(const std::filesystem::path& dir, int domain) {
-  return dir / ("domain-" + std::to_string(domain) + ".lock");
+  struct stat ns {};
+  const std::string net =
+      ::stat("/proc/self/ns/net", &ns) == 0 ? "-net" + std::to_string(ns.st_ino) : "";
+  return dir / ("domain-" + std::to_string(domain) + net + ".lock");
 }
 
 std::optional<DomainLock> DomainLock::TryAcquire(const std::filesystem::path& dir, int domain) {

@@ -41,16 +41,24 @@ class DomainLock {
   FileLock lock_;
 };
 
-/// The lock file of `domain` in the lock directory `dir`: dir/domain-D.lock.
+/// The lock file of `domain` in the lock directory `dir`: dir/domain-D-net<N>.lock, N the
+/// inode of this process's network namespace (ports are per namespace: two namespaces of one
+/// machine, e.g. a netns testbed, may use the same id at once).
 std::filesystem::path DomainLockFile(const std::filesystem::path& dir, int domain);
 
 /// Where the domain locks live by default: <temp dir>/dcada-domains.
 std::filesystem::path DefaultLockDir();
 
+/// The ids chosen automatically: their RTPS ports (7400 + 250 d + ...) stay below Linux's
+/// ephemeral ports (32768 and up), where other processes' sender sockets live (ROS 2 advises
+/// the same range).
+inline constexpr int kAutoDomainLow = 0;
+inline constexpr int kAutoDomainHigh = 101;
+
 struct DomainChoiceOptions {
-  int first = -1;  ///< the first id tried; -1: derived from the process id
-  int low = 100;   ///< ids tried: low..high, wrapping around from `first`
-  int high = 230;
+  int first = -1;            ///< the first id tried; -1: derived from the process id
+  int low = kAutoDomainLow;  ///< ids tried: low..high, wrapping around from `first`
+  int high = kAutoDomainHigh;
   int participants = 6;  ///< participant indices whose ports must be free
   std::filesystem::path lock_dir = DefaultLockDir();
 };

@@ -24,6 +24,12 @@ std::string DescribePolicy(const std::optional<std::filesystem::path>& checkpoin
   return "random-init(seed=" + std::to_string(seed) + ")";
 }
 
+std::string CheckpointContentHash(const config::Experiment& exp) {
+  const std::optional<std::filesystem::path> path = FindCheckpoint(exp.checkpoint);
+  if (!path) return "";
+  return config::LoadCheckpoint(*path, exp.env.kind).content_sha256;
+}
+
 PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
                            bool checkpoint_named_by_user) {
   PolicySource src;

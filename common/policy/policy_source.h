@@ -29,6 +29,10 @@ std::optional<std::filesystem::path> FindCheckpoint(const std::filesystem::path&
 std::string DescribePolicy(const std::optional<std::filesystem::path>& checkpoint,
                            std::uint64_t seed);
 
+/// The content hash of the checkpoint ResolvePolicy(exp, kCheckpoint, ...) loads (verified);
+/// empty when there is none (the policy initialised from the seed).
+std::string CheckpointContentHash(const config::Experiment& exp);
+
 /// Resolves the policy of an experiment. kCheckpoint loads exp.checkpoint; when that file does
 /// not exist and it is the default shipped path ("checkpoints/<env>.pb", not set by the user),
 /// the policy initialised from the run seed is used instead and said so in the log; a missing

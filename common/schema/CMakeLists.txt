@@ -8,7 +8,8 @@ set(DCADA_SCHEMA_PROTOS
   experiment.proto
   checkpoint.proto
   transport.proto
-  sweep_plan.proto)
+  sweep_plan.proto
+  launch_plan.proto)
 
 set(DCADA_SCHEMA_GEN_ROOT "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(DCADA_SCHEMA_GEN_DIR "${DCADA_SCHEMA_GEN_ROOT}/common/schema")

@@ -30,7 +30,8 @@ TEST(ConfigTables, EveryConfigIsEmbedded) {
                                                   "configs/transport/loopback.xml",
                                                   "configs/transport/lossy_1.xml",
                                                   "configs/transport/lossy_5.xml",
-                                                  "configs/transport/lossy_20.xml"};
+                                                  "configs/transport/lossy_20.xml",
+                                                  "configs/transport/udp.xml"};
   EXPECT_EQ(EmbeddedFileNames(), expected);
   for (const std::string_view name : expected) {
     ASSERT_TRUE(EmbeddedFile(name).has_value()) << name;

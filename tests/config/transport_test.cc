@@ -14,14 +14,14 @@ using test::ConfigErrorOf;
 
 TEST(Transport, ShippedProfilesAndQosTable) {
   EXPECT_EQ(TransportProfileNames(),
-            (std::vector<std::string>{"loopback", "lossy_1", "lossy_20", "lossy_5"}));
+            (std::vector<std::string>{"loopback", "lossy_1", "lossy_20", "lossy_5", "udp"}));
   EXPECT_NE(TransportProfileXml("loopback").find("<ParticipantIndex>auto</ParticipantIndex>"),
             std::string_view::npos);
   EXPECT_NE(TransportProfileXml("lossy_5").find("<XmitLossiness>50</XmitLossiness>"),
             std::string_view::npos);
   EXPECT_EQ(TransportProfileXml("loopback").find("XmitLossiness"), std::string_view::npos);
   EXPECT_EQ(ConfigErrorOf([] { TransportProfileXml("wifi"); }),
-            "unknown transport profile 'wifi'; allowed: loopback, lossy_1, lossy_20, lossy_5");
+            "unknown transport profile 'wifi'; allowed: loopback, lossy_1, lossy_20, lossy_5, udp");
 
   const QosProfile reliable = LoadQosProfile("reliable");  // ROS 2's default profile
   EXPECT_EQ(reliable.reliability, Reliability::kReliable);
@@ -81,8 +81,10 @@ TEST(Transport, ErrorsNameTheFlagOrFieldAndTheReason) {
             "--team-qos: 'sensor_data' is best effort; the team channel must be reliable");
   Overrides bad;
   bad.transport = "wifi";
-  EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, bad); }),
-            "--transport: unknown value 'wifi'; allowed: loopback, lossy_1, lossy_20, lossy_5");
+  EXPECT_EQ(
+      ConfigErrorOf([&] { LoadExperiment(std::nullopt, bad); }),
+      "--transport: unknown value 'wifi'; allowed: loopback, lossy_1, lossy_20, lossy_5, udp, "
+      "env");
   test::TempDir dir;
   dir.Write("t.pbtxt", "transport {\n  robot_timeout_s: -1\n}\n");
   const std::string file = (dir.path() / "t.pbtxt").string();

@@ -1,6 +1,8 @@
 # the distributed runtime with real processes over real Cyclone DDS participants (loopback,
 # each run in its own domain)
 dcada_add_test(dds_wire_test LABEL unit SOURCES wire_test.cc LIBS dcada::dds)
+dcada_add_test(dds_domain_config_test LABEL unit SOURCES domain_config_test.cc
+               LIBS dcada::dds dcada::config)
 dcada_add_test(dds_distributed_test LABEL integration TIMEOUT 600 SOURCES distributed_test.cc
                LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
 add_dependencies(dds_distributed_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
@@ -21,3 +23,21 @@ add_dependencies(dds_restart_test dcada dcada_sim_server dcada_robot_agent dcada
 dcada_add_test(dds_loss_test LABEL fault TIMEOUT 300 SOURCES loss_test.cc
                LIBS dcada::launch nlohmann_json::nlohmann_json)
 add_dependencies(dds_loss_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# a run split by a launch plan across two launchers on loopback; a host whose experiment
+# differs is refused by name
+dcada_add_test(dds_plan_test LABEL integration TIMEOUT 300 SOURCES plan_test.cc
+               LIBS dcada::launch nlohmann_json::nlohmann_json)
+add_dependencies(dds_plan_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# the same split across network namespaces joined by veth pairs with a 1500-byte MTU
+# (deploy/netns_testbed.sh; needs root: skipped with a message otherwise), compared with the
+# loopback run: two namespaces with multicast, and five (one per robot) with unicast peers
+foreach(variant "two;on" "five;off")
+  list(GET variant 0 layout)
+  list(GET variant 1 multicast)
+  add_test(NAME multihost_netns_${layout}_multicast_${multicast}
+           COMMAND "${PROJECT_SOURCE_DIR}/deploy/netns_testbed.sh" --layout ${layout}
+                   --multicast ${multicast} --budget 3000)
+  set_tests_properties(multihost_netns_${layout}_multicast_${multicast} PROPERTIES
+    LABELS multihost SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "DCADA_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endforeach()

@@ -115,9 +115,9 @@ inline std::vector<std::string> RunFlags(const std::string& method, const std::s
           method,  "--seed",  "3",       "--budget", budget};
 }
 
-// one unused domain id per test process, away from the launcher's choices
+// one unused domain id per test process, away from the launcher's choices (0..101)
 inline std::uint32_t TestDomain(int offset) {
-  return 20 + static_cast<std::uint32_t>((getpid() * 7 + offset) % 70);
+  return 120 + static_cast<std::uint32_t>((getpid() * 7 + offset) % 100);
 }
 
 }  // namespace dcada::dds::test

@@ -232,8 +232,8 @@ TEST_F(LaunchCommandTest, OmitRobotStartsFive) {
   EXPECT_FALSE(fs::exists(run_ / "args.robot1"));
   EXPECT_TRUE(fs::exists(run_ / "args.robot3"));
   // a domain was chosen and named
-  EXPECT_GE(p["domain"].get<int>(), 100);
-  EXPECT_LE(p["domain"].get<int>(), 230);
+  EXPECT_GE(p["domain"].get<int>(), launch::kAutoDomainLow);
+  EXPECT_LE(p["domain"].get<int>(), launch::kAutoDomainHigh);
   EXPECT_NE(r.output.find("DDS domain " + std::to_string(p["domain"].get<int>())),
             std::string::npos);
 }

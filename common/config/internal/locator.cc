@@ -57,6 +57,10 @@ std::string FlagName(const std::string& path) {
   if (path == "method.name") return "--method";
   if (path == "method.ablation") return "--ablation";
   if (path == "transport.profile") return "--transport";
+  if (path == "transport.interface") return "--interface";
+  if (path == "transport.peer") return "--peer";
+  if (path == "transport.multicast") return "--multicast";
+  if (path == "transport.max_message_size") return "--max-message-size";
   if (path == "transport.world_qos") return "--qos";
   if (path == "transport.team_qos") return "--team-qos";
   if (path == "transport.logger_qos") return "--logger-qos";

@@ -11,6 +11,11 @@ namespace dcada::config::internal {
 // resolved
 TransportParams ResolveTransport(const Checker& c);
 
+// the Cyclone DDS fields (profile, interface, peers, multicast, max_message_size) of the
+// TransportConfig checked by c, into t (cyclone_fields.cc)
+void ResolveCyclone(const Checker& c, TransportParams* t);
+void CycloneToProto(const TransportParams& t, schema::TransportConfig* p);
+
 // the names and values (profiles by name), so that resolving it again gives the same params
 schema::TransportConfig TransportToProto(const TransportParams& t);
 

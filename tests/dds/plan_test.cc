@@ -1,0 +1,107 @@
+// Runs split across hosts by a launch plan (docs/DISTRIBUTED.md §Across hosts), here two
+// launchers on one machine (loopback), each with its own copy of the experiment and its own
+// run directory: the split run gives the in-process episodes; a host whose experiment differs
+// is refused by name before the run starts. (Across network namespaces with a 1500-byte MTU:
+// deploy/netns_testbed.sh, test multihost_netns.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/dds/process_test_util.h"
+
+namespace dcada::dds {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Child;
+using test::Dcada;
+using test::ProcessesMentioning;
+using test::ReadFile;
+using test::TempDir;
+using test::TestDomain;
+
+// one host's files: its own copy of the plan and of the experiment, with `seed`
+fs::path WriteHost(const fs::path& dir, std::uint32_t domain, int seed) {
+  fs::create_directories(dir);
+  {
+    std::ofstream exp(dir / "exp.pbtxt");
+    exp << "env: \"mapping\"\nlevel: \"H3\"\nseed: " << seed
+        << "\nbudget: 2500\nmethod { name: \"dcada\" }\n";
+  }
+  std::ofstream plan(dir / "plan.pbtxt");
+  plan << "experiment: \"exp.pbtxt\"\n"
+       << "domain: " << domain << "\n"
+       << "transport: \"loopback\"\n"
+       << "host { name: \"sim-host\" role: \"sim_server\" role: \"coordinator\" }\n"
+       << "host { name: \"robot-host\" role: \"robot0\" role: \"robot1\" role: \"robot2\" "
+          "role: \"robot3\" }\n";
+  return dir / "plan.pbtxt";
+}
+
+std::vector<std::string> HostLaunch(const fs::path& plan, const std::string& host,
+                                    const fs::path& out) {
+  return Dcada({"launch", "--plan", plan.string(), "--host", host, "--out", out.string(),
+                "--security", "off"});
+}
+
+TEST(PlanTest, TwoLaunchersRunTheInProcessEpisodes) {
+  const TempDir tmp;
+  const std::uint32_t domain = TestDomain(41);
+  const fs::path plan_a = WriteHost(tmp.path() / "a", domain, 3);
+  const fs::path plan_b = WriteHost(tmp.path() / "b", domain, 3);
+  Child a(HostLaunch(plan_a, "sim-host", tmp.path() / "a" / "run"), tmp.path() / "a.log");
+  Child b(HostLaunch(plan_b, "robot-host", tmp.path() / "b" / "run"), tmp.path() / "b.log");
+  ASSERT_EQ(a.Wait(), 0) << a.log() << b.log();
+  ASSERT_EQ(b.Wait(), 0) << b.log();
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+
+  Child local(Dcada({"run", "--config", (tmp.path() / "a" / "exp.pbtxt").string(), "--out",
+                     (tmp.path() / "local").string()}),
+              tmp.path() / "local.log");
+  ASSERT_EQ(local.Wait(), 0) << local.log();
+  const std::string episodes = ReadFile(tmp.path() / "a" / "run" / "episodes.jsonl");
+  EXPECT_FALSE(episodes.empty());
+  EXPECT_EQ(episodes, ReadFile(tmp.path() / "local" / "episodes.jsonl"));
+
+  // the coordinator's host has the results; the robots' host has its own processes only
+  EXPECT_TRUE(fs::exists(tmp.path() / "a" / "run" / "summary.json"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "b" / "run" / "summary.json"));
+  const auto processes =
+      nlohmann::json::parse(ReadFile(tmp.path() / "b" / "run" / "processes.json"));
+  ASSERT_EQ(processes["processes"].size(), 4U);
+  EXPECT_EQ(processes["processes"][0]["name"], "robot0");
+  const auto robot =
+      nlohmann::json::parse(ReadFile(tmp.path() / "b" / "run" / "proc" / "robot2.json"));
+  EXPECT_EQ(robot["host"], "robot-host");
+  const auto sim =
+      nlohmann::json::parse(ReadFile(tmp.path() / "a" / "run" / "proc" / "sim_server.json"));
+  EXPECT_EQ(sim["host"], "sim-host");
+  EXPECT_EQ(robot["experiment_sha256"], sim["experiment_sha256"]);
+  EXPECT_EQ(robot["experiment_sha256"].get<std::string>().size(), 64U);
+}
+
+TEST(PlanTest, AHostWithAnotherExperimentIsRefusedByName) {
+  const TempDir tmp;
+  const std::uint32_t domain = TestDomain(43);
+  const fs::path plan_a = WriteHost(tmp.path() / "a", domain, 3);
+  const fs::path plan_b = WriteHost(tmp.path() / "b", domain, 4);  // another seed
+  Child a(HostLaunch(plan_a, "sim-host", tmp.path() / "a" / "run"), tmp.path() / "a.log");
+  Child b(HostLaunch(plan_b, "robot-host", tmp.path() / "b" / "run"), tmp.path() / "b.log");
+  EXPECT_EQ(a.Wait(), 1) << a.log();
+  EXPECT_EQ(b.Wait(), 1) << b.log();
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+  const std::string coordinator = ReadFile(tmp.path() / "a" / "run" / "logs" / "coordinator.log");
+  EXPECT_NE(coordinator.find("on host 'robot-host' runs a different experiment"), std::string::npos)
+      << coordinator;
+  EXPECT_NE(coordinator.find("than the coordinator on host 'sim-host'"), std::string::npos);
+  EXPECT_FALSE(fs::exists(tmp.path() / "a" / "run" / "summary.json"));
+  // nothing ran: no episode was logged
+  EXPECT_EQ(ReadFile(tmp.path() / "a" / "run" / "episodes.jsonl"), "");
+}
+
+}  // namespace
+}  // namespace dcada::dds
