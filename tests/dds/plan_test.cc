@@ -4,6 +4,7 @@
 // is refused by name before the run starts. (Across network namespaces with a 1500-byte MTU:
 // deploy/netns_testbed.sh, test multihost_netns.)
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,48 @@ TEST(PlanTest, AHostWithAnotherExperimentIsRefusedByName) {
   EXPECT_FALSE(fs::exists(tmp.path() / "a" / "run" / "summary.json"));
   // nothing ran: no episode was logged
   EXPECT_EQ(ReadFile(tmp.path() / "a" / "run" / "episodes.jsonl"), "");
+}
+
+// a user's Cyclone file, given as CYCLONEDDS_URI (taken without --transport) or as
+// --transport FILE.xml: the processes use it and dcada adds only its discovery headroom
+TEST(PlanTest, AUsersCycloneConfigIsHonoured) {
+  const TempDir tmp;
+  const fs::path xml = tmp.path() / "my-cyclone.xml";
+  {
+    std::ofstream out(xml);
+    out << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
+           "<Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+           "<AllowMulticast>false</AllowMulticast></General><Discovery><Peers>"
+           "<Peer Address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>\n";
+  }
+  const std::vector<std::string> run = {"launch", "--env",      "mapping", "--level",
+                                        "H3",     "--method",   "shared",  "--budget",
+                                        "1500",   "--security", "off",     "--out"};
+  std::vector<std::string> by_env = run;
+  by_env.push_back((tmp.path() / "env").string());
+  ASSERT_EQ(::setenv("CYCLONEDDS_URI", ("file://" + xml.string()).c_str(), 1), 0);
+  Child env(Dcada(by_env), tmp.path() / "env.log");
+  const int env_status = env.Wait();
+  ::unsetenv("CYCLONEDDS_URI");
+  ASSERT_EQ(env_status, 0) << env.log();
+  EXPECT_NE(env.log().find("CYCLONEDDS_URI is set"), std::string::npos) << env.log();
+  const std::string sim = ReadFile(tmp.path() / "env" / "logs" / "sim_server.log");
+  EXPECT_NE(sim.find("from CYCLONEDDS_URI=file://" + xml.string() +
+                     "; dcada adds: ParticipantIndex auto, MaxAutoParticipantIndex 15"),
+            std::string::npos)
+      << sim;
+  EXPECT_NE(ReadFile(tmp.path() / "env" / "experiment.pbtxt").find("profile: \"env\""),
+            std::string::npos);
+
+  std::vector<std::string> by_file = run;
+  by_file.insert(by_file.end(), {(tmp.path() / "file").string(), "--transport", xml.string()});
+  Child file(Dcada(by_file), tmp.path() / "file.log");
+  ASSERT_EQ(file.Wait(), 0) << file.log();
+  EXPECT_NE(ReadFile(tmp.path() / "file" / "logs" / "robot3.log").find("from file " + xml.string()),
+            std::string::npos);
+  EXPECT_EQ(ReadFile(tmp.path() / "env" / "episodes.jsonl"),
+            ReadFile(tmp.path() / "file" / "episodes.jsonl"));
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
 }
 
 }  // namespace
