@@ -7,5 +7,6 @@ target_link_libraries(dcada_coordinator_lib PUBLIC dcada::core dcada::config dca
 # the result files and the policy's description (never the in-memory runtime)
 add_executable(dcada_coordinator main.cc coordinator_node.cc)
 target_link_libraries(dcada_coordinator
-  PRIVATE dcada::coordinator_lib dcada::dds dcada::results dcada::policy spdlog::spdlog)
+  PRIVATE dcada::coordinator_lib dcada::dds dcada::results dcada::policy spdlog::spdlog
+          nlohmann_json::nlohmann_json)
 set_target_properties(dcada_coordinator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

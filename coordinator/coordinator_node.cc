@@ -3,6 +3,9 @@
 #include "coordinator/coordinator_node.h"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +14,7 @@
 #include <utility>
 
 #include "common/config/checkpoint.h"
+#include "common/core/atomic_file.h"
 #include "common/dds/node_base.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy_source.h"
@@ -144,6 +148,7 @@ class CoordinatorNode : internal::NodeBase {
     }
     journal_->Finish(coordinator_.log());
     WriteResults(seconds);
+    WriteTeamFile();
     counters_.written = start_writer_->written() + control_writer_->written();
     for (const Writer* w : TeamWriters()) counters_.written += w->written();
     counters_.dropped = coordinator_.stats().dropped();
@@ -321,6 +326,40 @@ class CoordinatorNode : internal::NodeBase {
     results::WriteRunFiles(dir, exp, coordinator_.log(), s);
     spdlog::info("coordinator: {} nominal episodes in {:.1f} s ({:.0f} steps/s); results in {}",
                  s.episodes, seconds, s.steps_per_second, dir.string());
+  }
+
+  // the coordinator's host gathers what each process reported of itself over DDS (its host,
+  // pid, hashes and final counters): RUN/team.json, also for processes on other hosts
+  void WriteTeamFile() const {
+    nlohmann::ordered_json team = nlohmann::ordered_json::array();
+    team.push_back({{"name", protocol::kCoordinatorProcess},
+                    {"host", options_.host},
+                    {"pid", ::getpid()},
+                    {"experiment_sha256", options_.experiment_sha256},
+                    {"policy_sha256", options_.policy_sha256}});
+    for (const auto& [key, st] : peers_) {
+      team.push_back({{"name", internal::ProcessName(static_cast<Role>(key.first), key.second)},
+                      {"host", std::string(st.host, strnlen(st.host, sizeof st.host))},
+                      {"pid", st.pid},
+                      {"experiment_sha256", internal::BytesToHex(st.experiment_sha256)},
+                      {"policy_sha256", internal::BytesToHex(st.policy_sha256)},
+                      {"state", st.state == internal::kStateFinal ? "final" : "not final"},
+                      {"counters",
+                       {{"received", st.received},
+                        {"observations", st.observations},
+                        {"actions", st.actions},
+                        {"dropped", st.dropped},
+                        {"steps", st.steps},
+                        {"gradient_updates", st.gradient_updates},
+                        {"accepted_updates", st.accepted_updates},
+                        {"perturbations", st.perturbations},
+                        {"fallback_actions", st.fallback_actions},
+                        {"late_actions", st.late_actions},
+                        {"step_rtt_p50_us", st.rtt_p50_us},
+                        {"step_rtt_p99_us", st.rtt_p99_us}}}});
+    }
+    core::WriteFileAtomic(options_.run_dir / "team.json",
+                          nlohmann::ordered_json{{"processes", team}}.dump(2) + "\n");
   }
 
   coord::Coordinator coordinator_;

@@ -83,6 +83,17 @@ TEST(PlanTest, TwoLaunchersRunTheInProcessEpisodes) {
   EXPECT_EQ(sim["host"], "sim-host");
   EXPECT_EQ(robot["experiment_sha256"], sim["experiment_sha256"]);
   EXPECT_EQ(robot["experiment_sha256"].get<std::string>().size(), 64U);
+  // the coordinator's host has every process's own report, the other host's included
+  const auto team = nlohmann::json::parse(ReadFile(tmp.path() / "a" / "run" / "team.json"));
+  ASSERT_EQ(team["processes"].size(), 6U);
+  for (const auto& p : team["processes"]) {
+    const bool robot_host = p["name"].get<std::string>().rfind("robot", 0) == 0;
+    EXPECT_EQ(p["host"], robot_host ? "robot-host" : "sim-host") << p.dump();
+    EXPECT_EQ(p["experiment_sha256"], sim["experiment_sha256"]);
+  }
+  EXPECT_EQ(team["processes"][5]["name"], "robot3");
+  EXPECT_EQ(team["processes"][5]["state"], "final");
+  EXPECT_GT(team["processes"][5]["counters"]["actions"].get<std::uint64_t>(), 0U);
 }
 
 TEST(PlanTest, AHostWithAnotherExperimentIsRefusedByName) {
