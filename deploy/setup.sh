@@ -26,7 +26,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  libpcap-dev libssl-dev
+  libpcap-dev libssl-dev tshark
   python3 python3-matplotlib
 )
 

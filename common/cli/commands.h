@@ -71,6 +71,11 @@ struct LaunchOptions {
   std::optional<int> omit_robot;  ///< test hook: robot I is not started
   double timeout_s = 0;           ///< the whole run; 0: none
   bool capture = false;  ///< record the domain's traffic on lo: DIR/capture.pcap, then `wire`
+  /// --capture IFACE (repeatable): these interfaces, each into DIR/capture-<iface>.pcap (lo
+  /// alone: DIR/capture.pcap); empty with `capture`: lo
+  std::vector<std::string> capture_interfaces;
+  std::size_t capture_buffer_kib = 32 * 1024;  ///< the kernel's capture buffer per interface
+  int capture_stall_ms = 0;  ///< test hook: the capture thread starts reading this late
   /// DDS Security: off, sign or encrypt (docs/SECURITY.md)
   std::string security = kDefaultSecurity;
   /// a persistent security directory (dcada security init); empty: a fresh one per run
@@ -141,12 +146,20 @@ struct CheckpointRehashOptions {
 int RunCheckpointRehash(const CheckpointRehashOptions& opts, std::ostream& out);
 
 struct WireOptions {
-  std::string run_dir;  ///< the run directory (results and capture)
-  std::string pcap;     ///< default: RUN_DIR/capture.pcap
+  std::vector<std::string> run_dirs;  ///< the run directory (several with --aggregate)
+  /// capture files (several: interfaces or hosts, merged); default: every capture*.pcap of
+  /// RUN_DIR
+  std::vector<std::string> pcaps;
+  bool endpoints = false;     ///< also print every endpoint's QoS (like ros2 topic info -v)
+  bool aggregate = false;     ///< describe the wire.json of several identical runs
+  std::string aggregate_out;  ///< with aggregate: write the JSON here (and .md beside it)
 };
+/// `dcada wire` exits with this when the analysis was written but the capture is invalid
+/// (dropped frames, incomplete fragments, samples missing without a transport reason).
+inline constexpr int kWireInvalidExit = 3;
 /// `dcada wire`: attributes the RTPS traffic of a capture to channels and kinds and writes
-/// RUN_DIR/wire.json and RUN_DIR/wire.md beside the run's own counts (docs/WIRE.md); prints the
-/// team channel's line as JSON.
+/// RUN_DIR/wire.json, wire.md and wire_timeseries.csv beside the run's own counts
+/// (docs/WIRE.md); prints the team channel's line as JSON. kWireInvalidExit when invalid.
 int RunWire(const WireOptions& opts, std::ostream& out);
 
 }  // namespace dcada::cli

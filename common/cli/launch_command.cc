@@ -276,9 +276,21 @@ Subcommand RegisterLaunch(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--timeout", opts->timeout_s, "stop the run after this many seconds (0: none)")
       ->check(NonNegative());
-  cmd->add_flag("--capture", opts->capture,
-                "record the run's DDS traffic on lo into DIR/capture.pcap (needs root or "
-                "CAP_NET_RAW) and write DIR/wire.json and DIR/wire.md at the end (dcada wire)");
+  cmd->add_option("--capture", opts->capture_interfaces,
+                  "record the run's DDS traffic (needs root or CAP_NET_RAW) and write "
+                  "DIR/wire.json and DIR/wire.md at the end (dcada wire); without a value on "
+                  "lo into DIR/capture.pcap, repeatable with an interface each (--capture lo "
+                  "--capture veth0) into DIR/capture-<iface>.pcap (docs/WIRE.md)")
+      ->expected(0, 1)
+      ->default_str("lo")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--capture-buffer-kib", opts->capture_buffer_kib,
+                  "the kernel's capture buffer per interface in KiB (default 32768)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 21));
+  cmd->add_option("--capture-stall-ms", opts->capture_stall_ms,
+                  "test hook: the capture thread starts reading this late (a starved capture)")
+      ->check(WholeNumberIn(0, 600000));
   cmd->add_option("--security", opts->security,
                   "DDS Security: off, sign (authenticated, access-controlled, signed data) or "
                   "encrypt (the same, data encrypted); default " +
@@ -294,7 +306,8 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->footer(
       "Exit status 0 when every process exited with status 0 and summary.json was written; 1 "
       "when a process failed (all are stopped; the message names it); 128 + the signal on "
-      "Ctrl-C or SIGTERM; 2 on a usage or config error. See docs/DISTRIBUTED.md.");
+      "Ctrl-C or SIGTERM; 2 on a usage or config error; 3 when the run finished but its "
+      "--capture is invalid (docs/WIRE.md). See docs/DISTRIBUTED.md.");
   return Bind(cmd, opts, &RunLaunch);
 }
 
@@ -349,12 +362,17 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     spdlog::info("launch: robot{} is not started (--omit-robot)", *opts.omit_robot);
   }
   // the capture starts before anything else: a missing permission fails here, clearly
-  std::unique_ptr<wire::LiveCapture> capture;
-  if (opts.capture) {
-    capture =
-        std::make_unique<wire::LiveCapture>("lo", wire::DomainFilter(domain), run / "capture.pcap");
-    spdlog::info("launch: capturing '{}' on lo into {}", wire::DomainFilter(domain),
-                 (run / "capture.pcap").string());
+  std::vector<std::unique_ptr<wire::LiveCapture>> captures;
+  if (opts.capture || !opts.capture_interfaces.empty()) {
+    for (const auto& [iface, file] : wire::CaptureFiles(opts.capture_interfaces, run)) {
+      wire::CaptureOptions copts;
+      copts.buffer_bytes = opts.capture_buffer_kib * 1024;
+      copts.stall_ms = opts.capture_stall_ms;
+      captures.push_back(
+          std::make_unique<wire::LiveCapture>(iface, wire::DomainFilter(domain), file, copts));
+      spdlog::info("launch: capturing '{}' on {} into {}", wire::DomainFilter(domain), iface,
+                   file.string());
+    }
   }
   MakeRunSubdirs(run);
   if (!resume) core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
@@ -441,9 +459,15 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
         point.reports_after);
   }
   const launch::Supervisor& sup = *attempt;
-  if (capture) {
+  if (!captures.empty()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last packets
-    spdlog::info("launch: captured {} frames", capture->Stop());
+    for (const auto& capture : captures) {
+      const wire::CaptureStats s = capture->Stop();
+      spdlog::info(
+          "launch: captured {} frames on {} (kernel: {} received, {} dropped, {} "
+          "dropped by the interface)",
+          s.frames, s.interface, s.ps_recv, s.ps_drop, s.ps_ifdrop);
+    }
   }
 
   // a run is finished only with summary.json from the coordinator
@@ -463,12 +487,13 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     spdlog::error("launch: logs in {}", (run / "logs").string());
     return outcome.kind == launch::Outcome::Kind::kInterrupted ? 128 + outcome.signal : 1;
   }
-  if (capture) {
+  int wire_status = 0;
+  if (!captures.empty()) {
     WireOptions wire_opts;
-    wire_opts.run_dir = run.string();
+    wire_opts.run_dirs = {run.string()};
     std::ostringstream team;
     try {
-      RunWire(wire_opts, team);
+      wire_status = RunWire(wire_opts, team);
     } catch (const std::exception& e) {
       spdlog::error("launch: the run finished but the wire analysis failed: {}", e.what());
       return 1;
@@ -476,6 +501,12 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
     std::string line = team.str();
     if (!line.empty() && line.back() == '\n') line.pop_back();
     spdlog::info("launch: team channel on the wire: {}", line);
+    if (wire_status != 0) {
+      spdlog::error(
+          "launch: the run finished but its capture is invalid ({}/wire.json "
+          "invalid_reasons); exit status {}",
+          run.string(), wire_status);
+    }
   }
   std::ifstream summary(summary_file);
   out << Json::parse(summary).dump() << "\n";
@@ -483,7 +514,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
       "launch: finished in {:.1f} s; results in {} (summary.json, episodes.jsonl, "
       "metadata.json, processes.json, logs/)",
       wall_s, run.string());
-  return 0;
+  return wire_status;
 }
 
 }  // namespace dcada::cli

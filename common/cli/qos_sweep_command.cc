@@ -134,6 +134,7 @@ int RunQosSweep(const QosSweepOptions& opts, std::ostream& out) {
                                "); run as root or with CAP_NET_RAW, or pass --no-capture");
     }
     fs::remove(dir / ".capture_probe.pcap");
+    fs::remove(wire::CaptureStatsPath(dir / ".capture_probe.pcap"));
   }
 
   const config::Experiment& first = experiments.front();

@@ -1,7 +1,9 @@
 #include "common/wire/analysis.h"
 
+#include <algorithm>
 #include <optional>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "common/protocol/topics.h"
@@ -25,6 +27,7 @@ bool StartsWith(std::string_view s, std::string_view prefix) {
 struct Endpoints {
   std::map<Guid, std::string> writers;
   std::map<Guid, std::string> readers;
+  std::map<Guid, Endpoint> all;
 };
 
 Bytes PayloadOf(const std::vector<std::uint8_t>& bytes, const Submessage& s) {
@@ -59,6 +62,7 @@ Endpoints LearnEndpoints(const std::vector<Datagram>& datagrams, WireResult* res
       }
       if (!info) continue;
       (pub ? e.writers : e.readers).emplace(info->guid, info->topic);
+      e.all.emplace(info->guid, Endpoint{*info, pub});
     }
   }
   result->endpoints_mapped = e.writers.size() + e.readers.size();
@@ -74,16 +78,19 @@ struct Attribution {
 
 class Attributor {
  public:
-  Attributor(const Endpoints& endpoints, WireResult* result)
-      : endpoints_(endpoints), result_(result) {}
+  Attributor(const Endpoints& endpoints, WireResult* result, double first_time_s)
+      : endpoints_(endpoints), result_(result), first_time_s_(first_time_s) {}
 
   void Add(const Datagram& d) {
+    const double since = d.time_s - first_time_s_;
+    bin_ = since > 0 ? static_cast<std::size_t>(since) : 0;
     ++result_->datagrams;
     result_->udp_bytes += d.payload.size();
     if (!IsRtps(d.payload)) {
       Cell& c = result_->at(Channel::kNonRtps, Kind::kOther);
       ++c.packets;
       c.udp_bytes += d.payload.size();
+      ++ChannelBin(Channel::kNonRtps).packets;
       return;
     }
     RtpsMessage m;
@@ -95,6 +102,9 @@ class Attributor {
       ++c.packets;
       c.udp_bytes += d.payload.size();
       c.rtps_bytes += d.payload.size();
+      SeriesBin& b = ChannelBin(Channel::kUnmapped);
+      ++b.packets;
+      b.rtps_bytes += d.payload.size();
       return;
     }
     ++result_->rtps_datagrams;
@@ -151,8 +161,12 @@ class Attributor {
             ++t.data_submessages;
             t.payload_bytes += s.payload_size;
             t.rtps_bytes += s.size;
+            SeriesBin& b = TopicBin(*topic);
+            b.rtps_bytes += s.size;
             if (samples_.emplace(writer, s.sequence).second) {
               ++t.samples;
+              ++b.samples;
+              ++ChannelBin(c).samples;
               if (s.id == kData) t.sample_payload_bytes += s.payload_size;
             }
           }
@@ -194,9 +208,14 @@ class Attributor {
     Cell& p = result_->at(home.first, home.second);
     ++p.packets;
     p.udp_bytes += d.payload.size();
+    SeriesBin& hb = ChannelBin(home.first);
+    ++hb.packets;
+    hb.rtps_bytes += kRtpsHeaderSize;
     for (const Part& part : parts) {
-      Cell& c = result_->at(part.header ? home.first : part.channel, part.kind);
+      const Channel channel = part.header ? home.first : part.channel;
+      Cell& c = result_->at(channel, part.kind);
       c.rtps_bytes += part.bytes;
+      ChannelBin(channel).rtps_bytes += part.bytes;
       if (part.counted) ++c.submessages;
       if (part.data) ++c.data;
     }
@@ -205,7 +224,21 @@ class Attributor {
   template <typename AddFn>
   void AddUser(const std::string* topic, Kind k, std::uint64_t bytes, AddFn& add) {
     add(topic ? ChannelOfTopic(*topic) : Channel::kUnmapped, k, bytes, false, true);
-    if (topic) result_->topics[*topic].rtps_bytes += bytes;
+    if (topic) {
+      result_->topics[*topic].rtps_bytes += bytes;
+      TopicBin(*topic).rtps_bytes += bytes;
+    }
+  }
+
+  static SeriesBin& BinOf(Series* s, std::size_t bin) {
+    if (s->size() <= bin) s->resize(bin + 1);
+    return (*s)[bin];
+  }
+  SeriesBin& ChannelBin(Channel c) {
+    return BinOf(&result_->channel_series[static_cast<std::size_t>(c)], bin_);
+  }
+  SeriesBin& TopicBin(const std::string& topic) {
+    return BinOf(&result_->topic_series[topic], bin_);
   }
 
   static const std::string* Find(const std::map<Guid, std::string>& m, const Guid& g) {
@@ -215,6 +248,8 @@ class Attributor {
 
   const Endpoints& endpoints_;
   WireResult* result_;
+  double first_time_s_;
+  std::size_t bin_ = 0;
   std::set<std::pair<Guid, std::int64_t>> samples_;
 };
 
@@ -261,21 +296,37 @@ WireResult Analyze(const std::vector<Datagram>& datagrams) {
     t.channel = ChannelOfTopic(topic);
     ++t.readers;
   }
-  Attributor attributor(endpoints, &result);
-  for (const Datagram& d : datagrams) attributor.Add(d);
+  for (const auto& [guid, e] : endpoints.all) result.endpoints.push_back(e);
+  std::stable_sort(result.endpoints.begin(), result.endpoints.end(),
+                   [](const Endpoint& a, const Endpoint& b) {
+                     return std::tie(a.info.topic, b.writer, a.info.guid) <
+                            std::tie(b.info.topic, a.writer, b.info.guid);
+                   });
   if (!datagrams.empty()) {
     result.first_time_s = datagrams.front().time_s;
     result.last_time_s = datagrams.back().time_s;
   }
+  // every channel and topic has a bin for every second of the capture, empty or not
+  const std::size_t seconds =
+      datagrams.empty() ? 0
+                        : static_cast<std::size_t>(result.last_time_s - result.first_time_s) + 1;
+  for (Series& s : result.channel_series) s.resize(seconds);
+  for (const auto& [name, t] : result.topics) result.topic_series[name].resize(seconds);
+  Attributor attributor(endpoints, &result, result.first_time_s);
+  for (const Datagram& d : datagrams) attributor.Add(d);
   return result;
 }
 
-WireResult AnalyzeCaptureFile(const std::filesystem::path& path) {
-  const CaptureFile file = ReadCaptureFile(path);
+WireResult AnalyzeCaptures(const std::vector<std::filesystem::path>& paths) {
+  const CaptureFile file = ReadCaptureFiles(paths);
   WireResult result = Analyze(file.datagrams);
   result.frames = file.frames;
   result.skipped_frames = file.skipped_frames;
+  result.fragments = file.fragments;
+  result.sources = file.sources;
   return result;
 }
+
+WireResult AnalyzeCaptureFile(const std::filesystem::path& path) { return AnalyzeCaptures({path}); }
 
 }  // namespace dcada::wire

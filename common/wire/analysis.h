@@ -69,6 +69,20 @@ struct TopicStats {
   std::uint64_t readers = 0;
 };
 
+/// One second of capture time (bin i covers [first + i, first + i + 1) s).
+struct SeriesBin {
+  std::uint64_t packets = 0;     ///< datagrams led (channels only, as Cell::packets)
+  std::uint64_t rtps_bytes = 0;  ///< as Cell::rtps_bytes / TopicStats::rtps_bytes
+  std::uint64_t samples = 0;     ///< distinct samples first seen in this second
+};
+using Series = std::vector<SeriesBin>;
+
+/// A user endpoint announced by SEDP.
+struct Endpoint {
+  EndpointInfo info;
+  bool writer = false;
+};
+
 struct WireResult {
   std::array<std::array<Cell, kKindCount>, kChannelCount> cells{};
   std::map<std::string, TopicStats> topics;
@@ -80,6 +94,11 @@ struct WireResult {
   std::uint64_t malformed_datagrams = 0;  ///< RTPS that did not decode (counted as kOther)
   std::uint64_t endpoints_mapped = 0;     ///< user endpoints learnt from SEDP
   std::uint64_t sedp_fragmented = 0;      ///< SEDP samples in DATA_FRAG (not reassembled)
+  FragmentStats fragments;                ///< IPv4 reassembly (capture_file.h)
+  std::vector<CaptureSource> sources;     ///< the files analysed
+  std::vector<Endpoint> endpoints;        ///< by topic, then writers first, then GUID
+  std::array<Series, kChannelCount> channel_series;  ///< per second, per channel
+  std::map<std::string, Series> topic_series;        ///< per second, per topic
   double first_time_s = 0, last_time_s = 0;
 
   Cell& at(Channel c, Kind k) {
@@ -96,5 +115,7 @@ struct WireResult {
 WireResult Analyze(const std::vector<Datagram>& datagrams);
 /// ReadCaptureFile then Analyze.
 WireResult AnalyzeCaptureFile(const std::filesystem::path& path);
+/// ReadCaptureFiles (several interfaces or hosts, merged) then Analyze.
+WireResult AnalyzeCaptures(const std::vector<std::filesystem::path>& paths);
 
 }  // namespace dcada::wire

@@ -1,10 +1,11 @@
 #include "common/wire/packet.h"
 
+#include <algorithm>
+
 namespace dcada::wire {
 namespace {
 
 constexpr std::uint16_t kEtherIpv4 = 0x0800;
-constexpr std::uint8_t kIpProtoUdp = 17;
 
 std::uint16_t Be16(Bytes b, std::size_t offset) {
   return static_cast<std::uint16_t>((b[offset] << 8) | b[offset + 1]);
@@ -51,7 +52,7 @@ bool SupportedLinkType(int link_type) {
          link_type == kLinkLoop || link_type == kLinkLinuxSll || link_type == kLinkLinuxSll2;
 }
 
-std::optional<UdpView> DecodeUdp(int link_type, Bytes frame) {
+std::optional<Ipv4View> DecodeIpv4(int link_type, Bytes frame) {
   const auto ip = Ipv4Offset(link_type, frame);
   if (!ip) return std::nullopt;
   if (frame.size() < *ip + 20) throw WireError("truncated IPv4 header");
@@ -60,15 +61,30 @@ std::optional<UdpView> DecodeUdp(int link_type, Bytes frame) {
   const std::size_t ihl = std::size_t{p[0] & 0x0fU} * 4;
   const std::size_t total = Be16(p, 2);
   if (ihl < 20 || total < ihl) throw WireError("malformed IPv4 header");
-  if (p[9] != kIpProtoUdp) return std::nullopt;
-  const bool fragment = (Be16(p, 6) & 0x3fffU) != 0;  // more fragments or an offset
-  if (fragment) return std::nullopt;
   if (p.size() < total) throw WireError("truncated IPv4 packet (snap length?)");
-  if (total < ihl + 8) throw WireError("truncated UDP header");
-  const Bytes udp = p.subspan(ihl, total - ihl);
-  const std::size_t length = Be16(udp, 4);
-  if (length < 8 || length > udp.size()) throw WireError("malformed UDP length");
-  return UdpView{Be16(udp, 0), Be16(udp, 2), udp.subspan(8, length - 8)};
+  Ipv4View v;
+  std::copy_n(p.begin() + 12, 4, v.src.begin());
+  std::copy_n(p.begin() + 16, 4, v.dst.begin());
+  v.id = Be16(p, 4);
+  v.protocol = p[9];
+  const std::uint16_t flags_offset = Be16(p, 6);
+  v.more_fragments = (flags_offset & 0x2000U) != 0;
+  v.fragment_offset = std::uint32_t{flags_offset & 0x1fffU} * 8;
+  v.payload = p.subspan(ihl, total - ihl);
+  return v;
+}
+
+UdpView DecodeUdpPayload(Bytes ip_payload) {
+  if (ip_payload.size() < 8) throw WireError("truncated UDP header");
+  const std::size_t length = Be16(ip_payload, 4);
+  if (length < 8 || length > ip_payload.size()) throw WireError("malformed UDP length");
+  return UdpView{Be16(ip_payload, 0), Be16(ip_payload, 2), ip_payload.subspan(8, length - 8)};
+}
+
+std::optional<UdpView> DecodeUdp(int link_type, Bytes frame) {
+  const auto ip = DecodeIpv4(link_type, frame);
+  if (!ip || ip->protocol != kIpProtoUdp || ip->IsFragment()) return std::nullopt;
+  return DecodeUdpPayload(ip->payload);
 }
 
 }  // namespace dcada::wire

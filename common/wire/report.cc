@@ -1,5 +1,8 @@
 #include "common/wire/report.h"
 
+#include "common/wire/endpoint_qos.h"
+#include "common/wire/validity.h"
+
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -102,9 +105,48 @@ RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
 }
 
 ordered_json WireJson(const WireResult& r, const RunCounts& counts) {
+  return WireJson(r, counts, Validate(r, counts, ReadCaptureContext(r)));
+}
+
+ordered_json WireJson(const WireResult& r, const RunCounts& counts, const Validity& v) {
   ordered_json j;
   j["schema"] = "dcada.wire.v1";
-  j["capture"] = {{"frames", r.frames},
+  j["valid"] = v.valid;
+  j["invalid_reasons"] = v.reasons;
+  j["warnings"] = v.warnings;
+  j["missing_samples"] = v.missing_samples;
+  const CaptureContext context = ReadCaptureContext(r);
+  ordered_json files = ordered_json::array();
+  std::uint64_t ps_recv = 0, ps_drop = 0, ps_ifdrop = 0;
+  for (std::size_t i = 0; i < r.sources.size(); ++i) {
+    const CaptureSource& s = r.sources[i];
+    const auto& stats = context.stats[i];
+    files.push_back({{"path", s.path},
+                     {"link_type", s.link_type},
+                     {"frames", s.frames},
+                     {"datagrams", s.datagrams},
+                     {"stats", stats ? stats->ToJson() : ordered_json()}});
+    if (stats) {
+      ps_recv += stats->ps_recv;
+      ps_drop += stats->ps_drop;
+      ps_ifdrop += stats->ps_ifdrop;
+    }
+  }
+  const FragmentStats& f = r.fragments;
+  j["capture"] = {{"files", files},
+                  {"ps_recv", ps_recv},
+                  {"ps_drop", ps_drop},
+                  {"ps_ifdrop", ps_ifdrop},
+                  {"ip_fragments", f.fragments},
+                  {"reassembled_datagrams", f.reassembled_datagrams},
+                  {"reassembled_fragments", f.reassembled_fragments},
+                  {"duplicate_fragments", f.duplicate_fragments},
+                  {"incomplete_fragmented_datagrams", f.incomplete_datagrams},
+                  {"incomplete_fragments", f.incomplete_fragments},
+                  {"incomplete_fragment_bytes", f.incomplete_bytes},
+                  {"foreign_fragments", f.foreign_fragments},
+                  {"foreign_fragment_bytes", f.foreign_bytes},
+                  {"frames", r.frames},
                   {"skipped_frames", r.skipped_frames},
                   {"datagrams", r.datagrams},
                   {"udp_bytes", r.udp_bytes},
@@ -185,6 +227,10 @@ ordered_json WireJson(const WireResult& r, const RunCounts& counts) {
                       {"samples_on_wire_total", total_samples},
                       {"steps", OrNull(counts.steps)},
                       {"rollouts", OrNull(counts.rollouts)}};
+  ordered_json endpoints = ordered_json::array();
+  for (const Endpoint& e : r.endpoints) endpoints.push_back(EndpointJson(e));
+  j["endpoints"] = endpoints;
+  j["timeseries"] = TimeseriesJson(r);
   return j;
 }
 

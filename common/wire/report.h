@@ -35,8 +35,19 @@ struct RunCounts {
 /// Throws std::runtime_error naming the file when one is present but not valid JSON.
 RunCounts ReadRunCounts(const std::filesystem::path& run_dir);
 
-/// The whole report as JSON (schema dcada.wire.v1; docs/WIRE.md).
+struct Validity;
+
+/// The whole report as JSON (schema dcada.wire.v1; docs/WIRE.md), with the verdict of
+/// Validate.
+nlohmann::ordered_json WireJson(const WireResult& result, const RunCounts& counts,
+                                const Validity& validity);
+/// The same, validated against the sidecars of the result's sources (validity.h).
 nlohmann::ordered_json WireJson(const WireResult& result, const RunCounts& counts);
+/// The per-second series of every channel and topic (wire.json `timeseries`).
+nlohmann::ordered_json TimeseriesJson(const WireResult& result);
+/// The same as CSV: second,scope,name,packets,rtps_bytes,samples (scope channel or topic;
+/// packets empty for topics).
+std::string TimeseriesCsv(const WireResult& result);
 /// The same as Markdown tables.
 std::string WireMarkdown(const WireResult& result, const RunCounts& counts);
 

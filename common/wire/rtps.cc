@@ -11,6 +11,14 @@ constexpr std::uint8_t kFlagData = 0x04;  // DATA
 constexpr std::uint8_t kFlagKey = 0x08;   // DATA
 constexpr std::uint16_t kPidSentinel = 0x0001;
 constexpr std::uint16_t kPidTopicName = 0x0005;
+constexpr std::uint16_t kPidTypeName = 0x0007;
+constexpr std::uint16_t kPidReliability = 0x001a;
+constexpr std::uint16_t kPidLiveliness = 0x001b;
+constexpr std::uint16_t kPidDurability = 0x001d;
+constexpr std::uint16_t kPidOwnership = 0x001f;
+constexpr std::uint16_t kPidDeadline = 0x0023;
+constexpr std::uint16_t kPidLatencyBudget = 0x0027;
+constexpr std::uint16_t kPidHistory = 0x0040;
 constexpr std::uint16_t kPidEndpointGuid = 0x005a;
 constexpr std::uint16_t kPidVendorSpecific = 0x8000;
 
@@ -147,6 +155,10 @@ RtpsMessage ParseRtpsMessage(Bytes bytes) {
   return m;
 }
 
+double RtpsDuration::Millis() const {
+  return static_cast<double>(sec) * 1e3 + static_cast<double>(fraction) * (1e3 / 4294967296.0);
+}
+
 std::optional<EndpointInfo> ParseSedpEndpoint(Bytes payload) {
   if (payload.size() < 4) throw WireError("truncated SEDP payload");
   const Reader r(payload);
@@ -159,6 +171,22 @@ std::optional<EndpointInfo> ParseSedpEndpoint(Bytes payload) {
   }
   std::optional<Guid> guid;
   std::optional<std::string> topic;
+  EndpointInfo info;
+  auto string_at = [&](std::size_t offset, std::uint16_t len, const char* what) {
+    if (len < 4) throw WireError(std::string(what).append(" parameter too short"));
+    const std::uint32_t n = r.U32(offset, little, what);
+    if (n > len - 4U) throw WireError(std::string(what).append(" runs past its parameter"));
+    const char* chars = reinterpret_cast<const char*>(payload.data() + offset + 4);
+    return std::string(chars, strnlen(chars, n));
+  };
+  auto u32 = [&](std::size_t offset, std::uint16_t len, std::size_t at, const char* what) {
+    if (len < at + 4) throw WireError(std::string(what).append(" parameter too short"));
+    return r.U32(offset + at, little, what);
+  };
+  auto duration = [&](std::size_t offset, std::uint16_t len, std::size_t at, const char* what) {
+    return RtpsDuration{static_cast<std::int32_t>(u32(offset, len, at, what)),
+                        u32(offset, len, at + 4, what)};
+  };
   std::size_t offset = 4;
   while (offset < payload.size()) {
     const std::uint16_t pid = r.U16(offset, little, "parameter id");
@@ -166,21 +194,54 @@ std::optional<EndpointInfo> ParseSedpEndpoint(Bytes payload) {
     offset += 4;
     if (pid == kPidSentinel) break;
     r.Need(offset, len, "parameter");
+    SedpQos& q = info.qos;
     if ((pid & kPidVendorSpecific) == 0) {
-      const auto id = static_cast<std::uint16_t>(pid & 0x3fffU);
-      if (id == kPidEndpointGuid && len >= 16) {
-        guid = Guid{r.Prefix(offset, "endpoint GUID"), r.Entity(offset + 12, "endpoint GUID")};
-      } else if (id == kPidTopicName && len >= 4) {
-        const std::uint32_t n = r.U32(offset, little, "topic name");
-        if (n > len - 4U) throw WireError("topic name runs past its parameter");
-        const char* chars = reinterpret_cast<const char*>(payload.data() + offset + 4);
-        topic = std::string(chars, strnlen(chars, n));
+      switch (static_cast<std::uint16_t>(pid & 0x3fffU)) {
+        case kPidEndpointGuid:
+          if (len >= 16) {
+            guid = Guid{r.Prefix(offset, "endpoint GUID"), r.Entity(offset + 12, "endpoint GUID")};
+          }
+          break;
+        case kPidTopicName:
+          topic = string_at(offset, len, "topic name");
+          break;
+        case kPidTypeName:
+          info.type = string_at(offset, len, "type name");
+          break;
+        case kPidReliability:
+          q.reliability = u32(offset, len, 0, "reliability");
+          q.max_blocking = duration(offset, len, 4, "reliability");
+          break;
+        case kPidDurability:
+          q.durability = u32(offset, len, 0, "durability");
+          break;
+        case kPidHistory:
+          q.history = u32(offset, len, 0, "history");
+          q.history_depth = static_cast<std::int32_t>(u32(offset, len, 4, "history"));
+          break;
+        case kPidDeadline:
+          q.deadline = duration(offset, len, 0, "deadline");
+          break;
+        case kPidLiveliness:
+          q.liveliness = u32(offset, len, 0, "liveliness");
+          q.lease = duration(offset, len, 4, "liveliness");
+          break;
+        case kPidLatencyBudget:
+          q.latency_budget = duration(offset, len, 0, "latency budget");
+          break;
+        case kPidOwnership:
+          q.ownership = u32(offset, len, 0, "ownership");
+          break;
+        default:
+          break;
       }
     }
     offset += len;
   }
   if (!guid || !topic) return std::nullopt;
-  return EndpointInfo{*guid, *topic};
+  info.guid = *guid;
+  info.topic = *topic;
+  return info;
 }
 
 }  // namespace dcada::wire

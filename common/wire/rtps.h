@@ -91,15 +91,43 @@ bool IsRtps(Bytes bytes);
 /// submessage runs past the end.
 RtpsMessage ParseRtpsMessage(Bytes bytes);
 
-/// An endpoint announced by SEDP: its GUID and topic name.
+/// A DDS Duration_t as RTPS carries it: seconds and 2^-32 fractions; {0x7fffffff, 0xffffffff}
+/// is infinite.
+struct RtpsDuration {
+  std::int32_t sec = 0;
+  std::uint32_t fraction = 0;
+  bool Infinite() const { return sec == 0x7fffffff && fraction == 0xffffffffU; }
+  double Millis() const;
+  auto operator<=>(const RtpsDuration&) const = default;
+};
+
+/// The QoS parameters of a SEDP announcement; empty where the announcement omits the
+/// parameter (Cyclone omits values equal to the spec's defaults: docs/WIRE.md §Endpoints).
+struct SedpQos {
+  std::optional<std::uint32_t> reliability;  ///< 1 best effort, 2 reliable
+  std::optional<RtpsDuration> max_blocking;  ///< with reliability
+  std::optional<std::uint32_t> durability;   ///< 0 volatile, 1 transient local, 2, 3
+  std::optional<std::uint32_t> history;      ///< 0 keep last, 1 keep all
+  std::optional<std::int32_t> history_depth;
+  std::optional<RtpsDuration> deadline;
+  std::optional<std::uint32_t> liveliness;  ///< 0 automatic, 1 by participant, 2 by topic
+  std::optional<RtpsDuration> lease;        ///< with liveliness
+  std::optional<RtpsDuration> latency_budget;
+  std::optional<std::uint32_t> ownership;  ///< 0 shared, 1 exclusive
+};
+
+/// An endpoint announced by SEDP: its GUID, topic and type names, and its QoS.
 struct EndpointInfo {
   Guid guid;
   std::string topic;
+  std::string type;
+  SedpQos qos;
 };
 
 /// Decodes the serialized payload of a SEDP DATA (encapsulation PL_CDR_LE or PL_CDR_BE, then a
-/// parameter list with PID_ENDPOINT_GUID and PID_TOPIC_NAME). nullopt when either is missing
-/// (e.g. a disposal that carries the key only); throws WireError on a truncated list.
+/// parameter list with PID_ENDPOINT_GUID, PID_TOPIC_NAME, PID_TYPE_NAME and the QoS). nullopt
+/// when the GUID or the topic is missing (e.g. a disposal that carries the key only); throws
+/// WireError on a truncated list.
 std::optional<EndpointInfo> ParseSedpEndpoint(Bytes payload);
 
 }  // namespace dcada::wire

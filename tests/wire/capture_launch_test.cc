@@ -2,9 +2,12 @@
 // coordinator wrote. Needs root or CAP_NET_RAW; without it the test says so and is skipped.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -21,21 +24,16 @@ nlohmann::json ReadJson(const fs::path& path) {
   return nlohmann::json::parse(in);
 }
 
-TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "dcada_capture_launch_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  try {
-    LiveCapture probe("lo", DomainFilter(0), dir / "probe.pcap");
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "no live capture here (needs root or CAP_NET_RAW): " << e.what();
-  }
+// `dcada launch EXTRA --security off --config <the fixture's run> --out DIR`; its exit status
+int Launch(const fs::path& dir, const std::string& extra) {
   const fs::path source(DCADA_SOURCE_DIR);
   const std::string command =
       std::string(DCADA_BINARY_DIR)
           // without DDS Security: signed payloads carry the crypto header and footer, so the
           // payload sizes would differ from the application's by design (docs/SECURITY.md)
-          .append("/dcada launch --capture --security off --timeout 90 --config ")
+          .append("/dcada launch ")
+          .append(extra)
+          .append(" --security off --timeout 90 --config ")
           .append((source / "tests/wire/fixtures/small_run/experiment.pbtxt").string())
           .append(" --out ")
           .append(dir.string())
@@ -48,7 +46,48 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
   fs::current_path(source);
   const int status = std::system(command.c_str());
   fs::current_path(cwd);
-  ASSERT_EQ(status, 0) << "see " << (dir / "launch.err").string();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CaptureLaunch, AStarvedCaptureIsReportedInvalid) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "dcada_capture_starved_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  try {
+    LiveCapture probe("lo", DomainFilter(0), dir / "probe.pcap", CaptureOptions{});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no live capture here (needs root or CAP_NET_RAW): " << e.what();
+  }
+  fs::remove(dir / "probe.pcap");
+  fs::remove(dir / "probe.json");
+  // the capture thread sleeps through the run with a kernel buffer of a few frames
+  ASSERT_EQ(Launch(dir, "--capture --capture-stall-ms 4000 --capture-buffer-kib 64"), 3)
+      << "see " << (dir / "launch.err").string();
+  const auto wire = ReadJson(dir / "wire.json");
+  EXPECT_FALSE(wire["valid"].get<bool>());
+  EXPECT_GT(wire["capture"]["ps_drop"].get<std::uint64_t>(), 0U) << wire["capture"].dump();
+  ASSERT_FALSE(wire["invalid_reasons"].empty());
+  EXPECT_NE(wire["invalid_reasons"][0].get<std::string>().find("ps_drop"), std::string::npos)
+      << wire["invalid_reasons"].dump();
+  const auto stats = ReadJson(dir / "capture.json");
+  EXPECT_EQ(stats["ps_drop"], wire["capture"]["ps_drop"]);
+  EXPECT_EQ(stats["buffer_bytes"], 64 * 1024);
+  std::ifstream err(dir / "launch.err");
+  const std::string log((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("INVALID CAPTURE"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "dcada_capture_launch_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  try {
+    LiveCapture probe("lo", DomainFilter(0), dir / "probe.pcap", CaptureOptions{});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no live capture here (needs root or CAP_NET_RAW): " << e.what();
+  }
+  ASSERT_EQ(Launch(dir, "--capture"), 0) << "see " << (dir / "launch.err").string();
   ASSERT_TRUE(fs::exists(dir / "capture.pcap"));
   const auto wire = ReadJson(dir / "wire.json");
   const auto summary = ReadJson(dir / "summary.json");
@@ -79,6 +118,12 @@ TEST(CaptureLaunch, TeamChannelOnTheWireIsWhatTheCoordinatorWrote) {
   }
   EXPECT_EQ(compared, 4 + 4 + 1 + 4);  // observations x4, actions x4, rollout start, team x4
   EXPECT_EQ(wire["channels"]["team"]["application"]["samples_written"].get<std::uint64_t>(), team);
+  // a clean capture: nothing dropped, valid, and every endpoint's QoS listed
+  EXPECT_TRUE(wire["valid"].get<bool>()) << wire["invalid_reasons"].dump();
+  EXPECT_EQ(wire["capture"]["ps_drop"], 0);
+  EXPECT_EQ(wire["capture"]["files"][0]["stats"]["frames"], wire["capture"]["frames"]);
+  EXPECT_EQ(wire["endpoints"].size(), wire["capture"]["endpoints_mapped"].get<std::size_t>());
+  EXPECT_TRUE(fs::exists(dir / "wire_timeseries.csv"));
   fs::remove_all(dir);
 }
 

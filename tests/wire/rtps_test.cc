@@ -9,6 +9,8 @@
 
 #include "common/protocol/topics.h"
 #include "common/wire/analysis.h"
+#include "common/wire/endpoint_qos.h"
+#include "common/wire/live_capture.h"
 #include "common/wire/packet.h"
 
 namespace dcada::wire {
@@ -155,6 +157,58 @@ TEST(Sedp, ParsesTopicAndGuidBothEndiannesses) {
   p.resize(p.size() - 12);
   EXPECT_THROW(ParseSedpEndpoint(p), WireError);
   EXPECT_THROW(ParseSedpEndpoint(Buf{0, 1, 0, 0}), WireError);
+}
+
+TEST(Sedp, ParsesTypeAndQos) {
+  const Guid g{Prefix(3), 0x00000102};
+  for (const bool little : {true, false}) {
+    Buf p = SedpPayload(g, "dcada_team_return", little);
+    p.resize(p.size() - 4);  // before the sentinel
+    const std::string type = "dcada::Return";
+    Put16(&p, 0x0007, little);
+    Put16(&p, 4 + 16, little);
+    Put32(&p, static_cast<std::uint32_t>(type.size() + 1), little);
+    p.insert(p.end(), type.begin(), type.end());
+    p.resize(p.size() + 16 - type.size(), 0);
+    Put16(&p, 0x001a, little);  // reliability: reliable, 1.5 s
+    Put16(&p, 12, little);
+    Put32(&p, 2, little);
+    Put32(&p, 1, little);
+    Put32(&p, 0x80000000U, little);
+    Put16(&p, 0x0040, little);  // history: keep last 7
+    Put16(&p, 8, little);
+    Put32(&p, 0, little);
+    Put32(&p, 7, little);
+    Put16(&p, 0x0023, little);  // deadline: infinite
+    Put16(&p, 8, little);
+    Put32(&p, 0x7fffffff, little);
+    Put32(&p, 0xffffffffU, little);
+    Put16(&p, 0x0001, little);
+    Put16(&p, 0, little);
+    const auto info = ParseSedpEndpoint(p);
+    ASSERT_TRUE(info);
+    EXPECT_EQ(info->type, type);
+    EXPECT_EQ(info->qos.reliability, 2U);
+    ASSERT_TRUE(info->qos.max_blocking);
+    EXPECT_DOUBLE_EQ(info->qos.max_blocking->Millis(), 1500.0);
+    EXPECT_EQ(info->qos.history, 0U);
+    EXPECT_EQ(info->qos.history_depth, 7);
+    ASSERT_TRUE(info->qos.deadline);
+    EXPECT_TRUE(info->qos.deadline->Infinite());
+    EXPECT_FALSE(info->qos.durability);  // omitted: the default, said by from_default
+    const auto j = EndpointJson(Endpoint{*info, /*writer=*/true});
+    EXPECT_EQ(j["reliability"], "reliable");
+    EXPECT_EQ(j["history"], "keep_last 7");
+    EXPECT_EQ(j["durability"], "volatile");
+    EXPECT_EQ(j["deadline_ms"], "infinite");
+    EXPECT_EQ(j["from_default"],
+              nlohmann::json({"durability", "liveliness", "latency_budget", "ownership"}));
+  }
+}
+
+TEST(Packet, DomainFilterMatchesDestinationPortsOnly) {
+  EXPECT_EQ(DomainFilter(0), "udp dst portrange 7400-7649 or (udp and ip[6:2] & 0x1fff != 0)");
+  EXPECT_EQ(DomainFilter(3), "udp dst portrange 8150-8399 or (udp and ip[6:2] & 0x1fff != 0)");
 }
 
 TEST(Packet, DecodesLoopbackEthernetFrame) {

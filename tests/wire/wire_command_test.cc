@@ -21,7 +21,7 @@ TEST(WireCommand, WritesWireJsonAndMarkdown) {
   fs::copy(fixtures / "small_run", dir, fs::copy_options::recursive);
   fs::copy_file(fixtures / "small_run.pcap", dir / "capture.pcap");
   WireOptions opts;
-  opts.run_dir = dir.string();
+  opts.run_dirs = {dir.string()};
   std::ostringstream out;
   ASSERT_EQ(RunWire(opts, out), 0);
   const auto line = nlohmann::json::parse(out.str());
@@ -31,7 +31,7 @@ TEST(WireCommand, WritesWireJsonAndMarkdown) {
   EXPECT_EQ(j["schema"], "dcada.wire.v1");
   EXPECT_GT(j["channels"]["discovery"]["total"]["rtps_bytes"].get<std::uint64_t>(), 0U);
   EXPECT_TRUE(fs::exists(dir / "wire.md"));
-  opts.pcap = (dir / "missing.pcap").string();
+  opts.pcaps = {(dir / "missing.pcap").string()};
   EXPECT_THROW(RunWire(opts, out), std::runtime_error);
   fs::remove_all(dir);
 }
