@@ -363,8 +363,10 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   }
   // the capture starts before anything else: a missing permission fails here, clearly
   std::vector<std::unique_ptr<wire::LiveCapture>> captures;
+  std::vector<std::string> capture_files;  // this run's, analysed at the end
   if (opts.capture || !opts.capture_interfaces.empty()) {
     for (const auto& [iface, file] : wire::CaptureFiles(opts.capture_interfaces, run)) {
+      capture_files.push_back(file.string());
       wire::CaptureOptions copts;
       copts.buffer_bytes = opts.capture_buffer_kib * 1024;
       copts.stall_ms = opts.capture_stall_ms;
@@ -491,6 +493,7 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   if (!captures.empty()) {
     WireOptions wire_opts;
     wire_opts.run_dirs = {run.string()};
+    wire_opts.pcaps = capture_files;
     std::ostringstream team;
     try {
       wire_status = RunWire(wire_opts, team);

@@ -13,9 +13,9 @@ namespace dcada::launch {
 /// make the directory taken unless they are overwritten (docs/DISTRIBUTED.md §The run
 /// directory).
 inline constexpr std::string_view kRunDirEntries[] = {
-    "summary.json", "episodes.jsonl", "metadata.json", "processes.json", "experiment.pbtxt",
-    "proc",         "logs",           "capture.pcap",  "wire.json",      "wire.md",
-    "security",     "journal",        "restarts.jsonl"};
+    "summary.json", "episodes.jsonl", "metadata.json",  "processes.json", "experiment.pbtxt",
+    "proc",         "logs",           "capture.pcap",   "wire.json",      "wire.md",
+    "security",     "journal",        "restarts.jsonl", "capture.json",   "wire_timeseries.csv"};
 
 /// The lock file of a run directory (a FileLock: the holder's pid).
 inline constexpr std::string_view kRunDirLockFile = ".lock";

@@ -70,7 +70,7 @@ ordered_json AggregateWire(const std::vector<std::filesystem::path>& runs) {
     } catch (const nlohmann::json::exception& e) {
       throw std::runtime_error(path.string() + ": " + e.what());
     }
-    if (wires.back().value("valid", true) != true) {
+    if (!wires.back().value("valid", true)) {
       throw std::runtime_error(path.string() +
                                ": an invalid capture (invalid_reasons) is no "
                                "sample of the run's traffic");
@@ -95,6 +95,7 @@ ordered_json AggregateWire(const std::vector<std::filesystem::path>& runs) {
     }
   }
   std::vector<double> team_samples;
+  team_samples.reserve(wires.size());
   for (const auto& w : wires) team_samples.push_back(w["team"]["samples_on_wire"].get<double>());
   ordered_json run_list = ordered_json::array();
   for (const auto& r : runs) run_list.push_back(r.string());
@@ -106,14 +107,19 @@ ordered_json AggregateWire(const std::vector<std::filesystem::path>& runs) {
 
 std::string AggregateMarkdown(const ordered_json& a) {
   std::ostringstream md;
-  md << "| channel | figure | n | mean | sd | sd/mean | min | max | 95 % CI of the mean |\n"
+  md << "| channel | figure | n | mean | sd | sd / mean | min | max | 95 % CI of the mean |\n"
      << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
   for (const auto& [channel, figures] : a["channels"].items()) {
     for (const auto& [figure, d] : figures.items()) {
       if (d.value("max", 0.0) == 0.0) continue;
       const bool has_sd = d.contains("sd") && !d["sd"].is_null();
-      const ordered_json rel =
-          has_sd ? ordered_json(d["sd"].get<double>() / d["mean"].get<double>()) : ordered_json();
+      std::string rel = "-";
+      if (has_sd && d["mean"].get<double>() != 0) {
+        std::ostringstream p;
+        p << std::fixed << std::setprecision(1)
+          << 100 * d["sd"].get<double>() / d["mean"].get<double>() << " %";
+        rel = p.str();
+      }
       md << "| " << channel << " | " << figure << " | " << d["n"].get<std::size_t>() << " | "
          << Num(d["mean"]) << " | " << Num(has_sd ? d["sd"] : ordered_json()) << " | " << Num(rel)
          << " | " << Num(d["min"]) << " | " << Num(d["max"]) << " | "

@@ -171,13 +171,29 @@ CaptureStats LiveCapture::Stop() {
   if (handles_->dumper == nullptr) return stats_;  // stopped before
   stop_.store(true);
   // wakes a pcap_next_ex blocked without traffic (libpcap 1.10 wakes its poll)
-  if (handles_->pcap != nullptr) pcap_breakloop(handles_->pcap);
+  pcap_breakloop(handles_->pcap);
   if (thread_.joinable()) thread_.join();
+  // the kernel's counts first, then every frame still in the buffer: all the kernel passed
+  // and did not drop is then in the file (ps_recv counts the dropped frames too)
   pcap_stat ps{};
-  if (handles_->pcap != nullptr && pcap_stats(handles_->pcap, &ps) == 0) {
+  if (pcap_stats(handles_->pcap, &ps) == 0) {
     stats_.ps_recv = ps.ps_recv;
     stats_.ps_drop = ps.ps_drop;
     stats_.ps_ifdrop = ps.ps_ifdrop;
+  }
+  std::array<char, PCAP_ERRBUF_SIZE> err{};
+  if (pcap_setnonblock(handles_->pcap, 1, err.data()) == 0) {
+    pcap_pkthdr* header = nullptr;
+    const u_char* data = nullptr;
+    int rc = 0;
+    while ((rc = pcap_next_ex(handles_->pcap, &header, &data)) != 0) {
+      if (rc == 1) {
+        pcap_dump(reinterpret_cast<u_char*>(handles_->dumper), header, data);
+        frames_.fetch_add(1);
+      } else if (rc != PCAP_ERROR_BREAK) {
+        break;
+      }
+    }
   }
   pcap_dump_close(handles_->dumper);
   handles_->dumper = nullptr;

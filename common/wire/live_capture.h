@@ -40,7 +40,9 @@ struct CaptureStats {
   std::string direction;  ///< "out" or "inout"
   std::uint64_t buffer_bytes = 0;
   std::uint64_t frames = 0;     ///< written to the file
-  std::uint64_t ps_recv = 0;    ///< frames the kernel passed the filter
+  /// frames the kernel passed the filter, dropped ones included, before libpcap's own
+  /// selection (on Linux both copies of a packet on lo, both directions with outgoing_only)
+  std::uint64_t ps_recv = 0;
   std::uint64_t ps_drop = 0;    ///< dropped: no room in the buffer
   std::uint64_t ps_ifdrop = 0;  ///< dropped by the interface (0 where not supported)
   std::int64_t start_unix_ms = 0;

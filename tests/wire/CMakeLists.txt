@@ -38,3 +38,4 @@ add_test(NAME wire_netns_direction_test
                  $<TARGET_FILE:dcada_wire_capture> $<TARGET_FILE:dcada>)
 set_tests_properties(wire_netns_direction_test PROPERTIES LABELS integration TIMEOUT 60
                      SKIP_RETURN_CODE 77)
+dcada_add_test(wire_aggregate_test SOURCES aggregate_test.cc LIBS dcada::wire)

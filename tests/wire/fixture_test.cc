@@ -191,7 +191,7 @@ TEST_F(Fixture, ValidAndEveryWrittenSampleOnTheWire) {
   CaptureStats stats;
   stats.frames = result().frames;
   stats.ps_drop = 3;
-  dropped.stats.push_back(stats);
+  dropped.stats.emplace_back(stats);
   const Validity d = Validate(result(), ReadRunCounts(kFixtures / "small_run"), dropped);
   EXPECT_FALSE(d.valid);
   ASSERT_EQ(d.reasons.size(), 1U);

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 const fs::path kFixtures = fs::path(DCADA_SOURCE_DIR) / "tests/wire/fixtures";
 
 fs::path TempDir() {
-  const fs::path dir = fs::path(::testing::TempDir()) / "dcada_wire_fragment_test";
+  fs::path dir = fs::path(::testing::TempDir()) / "dcada_wire_fragment_test";
   fs::create_directories(dir);
   return dir;
 }

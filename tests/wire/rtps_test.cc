@@ -202,7 +202,7 @@ TEST(Sedp, ParsesTypeAndQos) {
     EXPECT_EQ(j["durability"], "volatile");
     EXPECT_EQ(j["deadline_ms"], "infinite");
     EXPECT_EQ(j["from_default"],
-              nlohmann::json({"durability", "liveliness", "latency_budget", "ownership"}));
+              nlohmann::ordered_json({"durability", "liveliness", "latency_budget", "ownership"}));
   }
 }
 
