@@ -121,7 +121,7 @@ std::string AggregateMarkdown(const ordered_json& a) {
         rel = p.str();
       }
       md << "| " << channel << " | " << figure << " | " << d["n"].get<std::size_t>() << " | "
-         << Num(d["mean"]) << " | " << Num(has_sd ? d["sd"] : ordered_json()) << " | " << Num(rel)
+         << Num(d["mean"]) << " | " << Num(has_sd ? d["sd"] : ordered_json()) << " | " << rel
          << " | " << Num(d["min"]) << " | " << Num(d["max"]) << " | "
          << (has_sd ? Num(d["ci95"][0]) + " - " + Num(d["ci95"][1]) : "-") << " |\n";
     }
