@@ -39,7 +39,7 @@ struct CaptureStats {
   std::string filter;
   std::string direction;  ///< "out" or "inout"
   std::uint64_t buffer_bytes = 0;
-  std::uint64_t frames = 0;     ///< written to the file
+  std::uint64_t frames = 0;  ///< written to the file
   /// frames the kernel passed the filter, dropped ones included, before libpcap's own
   /// selection (on Linux both copies of a packet on lo, both directions with outgoing_only)
   std::uint64_t ps_recv = 0;
