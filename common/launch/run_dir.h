@@ -15,7 +15,8 @@ namespace dcada::launch {
 inline constexpr std::string_view kRunDirEntries[] = {
     "summary.json", "episodes.jsonl", "metadata.json",  "processes.json", "experiment.pbtxt",
     "proc",         "logs",           "capture.pcap",   "wire.json",      "wire.md",
-    "security",     "journal",        "restarts.jsonl", "team.json"};
+    "security",     "journal",        "restarts.jsonl", "capture.json",   "wire_timeseries.csv",
+    "team.json"};
 
 /// The lock file of a run directory (a FileLock: the holder's pid).
 inline constexpr std::string_view kRunDirLockFile = ".lock";
