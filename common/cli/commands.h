@@ -159,6 +159,9 @@ struct WireOptions {
   /// capture files (several: interfaces or hosts, merged); default: every capture*.pcap of
   /// RUN_DIR
   std::vector<std::string> pcaps;
+  /// the run directories of a launch plan's other hosts: their captures (unless --pcap) and
+  /// their processes' counts join RUN_DIR's (docs/WIRE.md §Captures across hosts)
+  std::vector<std::string> host_dirs;
   bool endpoints = false;     ///< also print every endpoint's QoS (like ros2 topic info -v)
   bool aggregate = false;     ///< describe the wire.json of several identical runs
   std::string aggregate_out;  ///< with aggregate: write the JSON here (and .md beside it)

@@ -502,8 +502,14 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   // the capture starts before anything else: a missing permission fails here, clearly
   std::vector<std::unique_ptr<wire::LiveCapture>> captures;
   std::vector<std::string> capture_files;  // this run's, analysed at the end
-  if (opts.capture || !opts.capture_interfaces.empty()) {
-    for (const auto& [iface, file] : wire::CaptureFiles(opts.capture_interfaces, run)) {
+  // (with a plan, a bare --capture takes the interfaces the plan lists for this host)
+  const std::vector<std::string> capture_ifaces =
+      host != nullptr && !host->capture.empty() &&
+              opts.capture_interfaces == std::vector<std::string>{"lo"}
+          ? host->capture
+          : opts.capture_interfaces;
+  if (opts.capture || !capture_ifaces.empty()) {
+    for (const auto& [iface, file] : wire::CaptureFiles(capture_ifaces, run)) {
       capture_files.push_back(file.string());
       wire::CaptureOptions copts;
       copts.buffer_bytes = opts.capture_buffer_kib * 1024;

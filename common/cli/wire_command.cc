@@ -35,6 +35,18 @@ std::vector<fs::path> RunCaptures(const fs::path& dir) {
   return files;
 }
 
+// another host's processes' counts (its proc/) with RUN_DIR's; its summary has none
+void AddHostCounts(const wire::RunCounts& host, wire::RunCounts* counts) {
+  for (const auto& [name, n] : host.samples_written) counts->samples_written[name] += n;
+  for (const auto& [topic, t] : host.topics) {
+    wire::AppTopic& a = counts->topics[topic];
+    a.samples += t.samples;
+    a.serialized_bytes += t.serialized_bytes;
+    a.rexmit_bytes += t.rexmit_bytes;
+    a.throttle_count += t.throttle_count;
+  }
+}
+
 // the reason why samples may be missing on the wire: the run's profile drops packets on
 // purpose (the profile is read from the resolved experiment's transport block, by name only:
 // the rest of the experiment, e.g. its checkpoint path, need not resolve here)
@@ -89,7 +101,12 @@ int RunWire(const WireOptions& opts, std::ostream& out) {
   }
   const fs::path dir = opts.run_dirs.front();
   std::vector<fs::path> pcaps(opts.pcaps.begin(), opts.pcaps.end());
-  if (pcaps.empty()) pcaps = RunCaptures(dir);
+  if (pcaps.empty()) {
+    pcaps = RunCaptures(dir);
+    for (const std::string& other : opts.host_dirs) {
+      for (const fs::path& p : RunCaptures(other)) pcaps.push_back(p);
+    }
+  }
   if (pcaps.empty()) {
     throw std::runtime_error(
         (dir / "capture.pcap").string().append(": no capture (run dcada launch --capture)"));
@@ -98,7 +115,9 @@ int RunWire(const WireOptions& opts, std::ostream& out) {
     if (!fs::exists(p)) throw std::runtime_error(p.string().append(": no such capture file"));
   }
   const wire::WireResult result = wire::AnalyzeCaptures(pcaps);
-  const wire::RunCounts counts = wire::ReadRunCounts(dir);
+  wire::RunCounts counts = wire::ReadRunCounts(dir);
+  for (const std::string& other : opts.host_dirs)
+    AddHostCounts(wire::ReadRunCounts(other), &counts);
   wire::CaptureContext context = wire::ReadCaptureContext(result);
   context.loss_reason = TransportLossReason(dir);
   const wire::Validity validity = wire::Validate(result, counts, context);
@@ -145,6 +164,10 @@ Subcommand RegisterWire(CLI::App& app) {
   cmd->add_option("--pcap", opts->pcaps,
                   "capture file, repeatable: the captures of several interfaces or hosts are "
                   "merged (default: RUN_DIR/capture.pcap and RUN_DIR/capture-*.pcap)");
+  cmd->add_option("--host-dir", opts->host_dirs,
+                  "the run directory of a launch plan's other host, repeatable: its captures "
+                  "(unless --pcap) and its processes' counts join RUN_DIR's")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--endpoints", opts->endpoints,
                 "also print every endpoint's QoS from discovery (like ros2 topic info -v)");
   cmd->add_flag("--aggregate", opts->aggregate,

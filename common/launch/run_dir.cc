@@ -1,5 +1,6 @@
 #include "common/launch/run_dir.h"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
@@ -25,6 +26,19 @@ std::vector<std::string> StaleRunEntries(const fs::path& dir) {
   for (const std::string_view name : kRunDirEntries) {
     if (fs::exists(dir / name, ec)) found.emplace_back(name);
   }
+  // the captures of other interfaces (dcada launch --capture IFACE): capture-<iface>.pcap/.json
+  std::vector<std::string> captures;
+  if (fs::is_directory(dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      const std::string ext = entry.path().extension().string();
+      if (name.rfind("capture-", 0) == 0 && (ext == ".pcap" || ext == ".json")) {
+        captures.push_back(name);
+      }
+    }
+  }
+  std::sort(captures.begin(), captures.end());
+  found.insert(found.end(), captures.begin(), captures.end());
   return found;
 }
 

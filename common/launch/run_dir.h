@@ -21,7 +21,8 @@ inline constexpr std::string_view kRunDirEntries[] = {
 /// The lock file of a run directory (a FileLock: the holder's pid).
 inline constexpr std::string_view kRunDirLockFile = ".lock";
 
-/// The entries of kRunDirEntries that exist in `dir`, in that order.
+/// The entries of kRunDirEntries that exist in `dir`, in that order, then its capture-*.pcap
+/// and capture-*.json (captures of other interfaces), sorted.
 std::vector<std::string> StaleRunEntries(const std::filesystem::path& dir);
 
 /// A run directory claimed for one run: created when missing and locked (DIR/.lock) until
