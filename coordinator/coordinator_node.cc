@@ -42,11 +42,11 @@ class CoordinatorNode : internal::NodeBase {
       : NodeBase(options, Role::kCoordinator),
         coordinator_(coord::CoordinatorConfig::From(options.experiment)) {
     const dds_entity_t p = participant_.get();
-    // a rollout start is sent reliably whatever the world channel's QoS: one lost start would
-    // stall the run (it is one sample per rollout; the team QoS is reliable by validation)
+    // a rollout start is sent reliably whatever the world topics' QoS: one lost start would
+    // stall the run (one sample per rollout; the rollout-control QoS is reliable by validation)
     start_writer_ =
         MakeWriter(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
-                   &dcada_dds_RolloutStart_desc, team_qos_.get(), 1);
+                   &dcada_dds_RolloutStart_desc, TopicQos(protocol::kRolloutStartTopic), 1);
     announce_writer_ = TeamWriter(&dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
     return_writer_ = TeamWriter(&dcada_dds_RolloutReturn_desc, protocol::kReturnTopic);
     decision_writer_ = TeamWriter(&dcada_dds_DecisionResult_desc, protocol::kDecisionTopic);
@@ -54,7 +54,7 @@ class CoordinatorNode : internal::NodeBase {
     control_writer_ = MakeWriter(control_topic_, &dcada_dds_RunControl_desc, control_qos_.get(),
                                  protocol::kNumRobots + 1);
     report_reader_ = MakeReader(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
-                                &dcada_dds_RolloutReport_desc, logger_qos_.get(), 1,
+                                &dcada_dds_RolloutReport_desc, TopicQos(protocol::kReportTopic), 1,
                                 [this](const void* s) { OnReport(s); });
     // each process's status on its own topic, written by that process only
     std::vector<PeerKey> peers{{0, -1}};
@@ -118,6 +118,8 @@ class CoordinatorNode : internal::NodeBase {
                      coordinator_.log().steps_used, options_.experiment.budget,
                      coordinator_.log().nominal_episodes, rate, rate > 0 ? left / rate : 0.0);
       }
+      progress_ = {coordinator_.log().steps_used, options_.experiment.budget,
+                   coordinator_.log().nominal_episodes, coordinator_.log().rollouts.size()};
       Woke(runner_.Wait(std::min(
           {next_progress, last_report_ + stall + Clock::duration(1), LivelinessDeadline()})));
     }
@@ -152,7 +154,7 @@ class CoordinatorNode : internal::NodeBase {
  private:
   std::unique_ptr<Writer> TeamWriter(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return MakeWriter(MakeTopic(p, desc, name), desc, team_qos_.get(), protocol::kNumRobots);
+    return MakeWriter(MakeTopic(p, desc, name), desc, TopicQos(name), protocol::kNumRobots);
   }
   std::array<const Writer*, 4> TeamWriters() const {
     return {announce_writer_.get(), return_writer_.get(), decision_writer_.get(),
@@ -227,7 +229,24 @@ class CoordinatorNode : internal::NodeBase {
       ++counters_.malformed;
       return;
     }
-    peers_[{s.role, s.robot}] = s;
+    dcada_dds_ProcessStatus& kept = peers_[{s.role, s.robot}];
+    kept = s;
+    kept.qos_events = {};  // the sample's buffer is the reader's: copied below, not kept
+    if (s.state == internal::kStateFinal) {
+      std::map<std::string, config::QosEvents>& events = peer_qos_events_[{s.role, s.robot}];
+      events.clear();
+      for (std::uint32_t i = 0; i < s.qos_events._length; ++i) {
+        const dcada_dds_TopicQosEvents& w = s.qos_events._buffer[i];
+        config::QosEvents& e = events[std::string(w.topic, strnlen(w.topic, sizeof w.topic))];
+        e.offered_deadline_missed = w.offered_deadline_missed;
+        e.requested_deadline_missed = w.requested_deadline_missed;
+        e.liveliness_lost = w.liveliness_lost;
+        e.liveliness_not_alive = w.liveliness_not_alive;
+        e.offered_incompatible_qos = w.offered_incompatible_qos;
+        e.requested_incompatible_qos = w.requested_incompatible_qos;
+        e.last_policy_id = w.last_policy_id;
+      }
+    }
     if (s.state == internal::kStateFailed) {
       const std::string failed =
           internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)";
@@ -279,6 +298,12 @@ class CoordinatorNode : internal::NodeBase {
         counts.gradient_updates[static_cast<std::size_t>(key.second)] = st.gradient_updates;
       }
     }
+    // the QoS events of every process per topic, the coordinator's own included
+    CollectQosEvents();
+    for (const auto& [topic, e] : counters_.qos_events) counts.qos_events[topic].Add(e);
+    for (const auto& [key, events] : peer_qos_events_) {
+      for (const auto& [topic, e] : events) counts.qos_events[topic].Add(e);
+    }
     results::RunInfo info;
     info.command_line = options_.command_line;
     info.policy_source = PolicyDescription(exp);
@@ -298,6 +323,7 @@ class CoordinatorNode : internal::NodeBase {
   std::vector<std::unique_ptr<SampleReader>> status_readers_;
   std::vector<PeerKey> status_keys_;  // whose status each reader reads
   std::map<PeerKey, dcada_dds_ProcessStatus> peers_;
+  std::map<PeerKey, std::map<std::string, config::QosEvents>> peer_qos_events_;
   protocol::Outbox out_;
   std::unique_ptr<results::RunJournalWriter> journal_;
   Clock::time_point last_report_ = Clock::now();

@@ -49,11 +49,11 @@ class RobotNode : internal::NodeBase {
     const dds_entity_t p = participant_.get();
     action_writer_ =
         MakeWriter(MakeTopic(p, &dcada_dds_Action_desc, protocol::ActionTopic(options.robot)),
-                   &dcada_dds_Action_desc, world_qos_.get(), 1);
+                   &dcada_dds_Action_desc, TopicQos(protocol::ActionTopic(options.robot)), 1);
     ListenForControl();
     obs_reader_ = MakeReader(
         MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(options.robot)),
-        &dcada_dds_Observation_desc, world_qos_.get(), 1,
+        &dcada_dds_Observation_desc, TopicQos(protocol::ObservationTopic(options.robot)), 1,
         [this](const void* s) { OnObservation(s); });
     team_readers_[0] = TeamReader<dcada_dds_RolloutAnnounce, protocol::RolloutAnnounce>(
         &dcada_dds_RolloutAnnounce_desc, protocol::kAnnounceTopic);
@@ -97,7 +97,7 @@ class RobotNode : internal::NodeBase {
   template <class Wire, class Msg>
   std::unique_ptr<SampleReader> TeamReader(const dds_topic_descriptor_t* desc, const char* name) {
     const dds_entity_t p = participant_.get();
-    return MakeReader(MakeTopic(p, desc, name), desc, team_qos_.get(), 1,
+    return MakeReader(MakeTopic(p, desc, name), desc, TopicQos(name), 1,
                       [this](const void* sample) {
                         ++counters_.received;
                         Msg m;

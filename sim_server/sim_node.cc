@@ -51,20 +51,22 @@ class SimNode : internal::NodeBase {
           MakeTopic(p, &dcada_dds_Observation_desc, protocol::ObservationTopic(i));
       // robot i's observations: read by robot i only (an extra reader fails the run)
       obs_writers_[static_cast<std::size_t>(i)] =
-          MakeWriter(topic, &dcada_dds_Observation_desc, world_qos_.get(), 1, /*exact=*/true);
+          MakeWriter(topic, &dcada_dds_Observation_desc, TopicQos(protocol::ObservationTopic(i)), 1,
+                     /*exact=*/true);
     }
     report_writer_ = MakeWriter(MakeTopic(p, &dcada_dds_RolloutReport_desc, protocol::kReportTopic),
-                                &dcada_dds_RolloutReport_desc, logger_qos_.get(), 1);
+                                &dcada_dds_RolloutReport_desc, TopicQos(protocol::kReportTopic), 1);
     ListenForControl();
-    // reliable whatever the world channel's QoS (coordinator_node.cc)
-    start_reader_ = MakeReader(
-        MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
-        &dcada_dds_RolloutStart_desc, team_qos_.get(), 1, [this](const void* s) { OnStart(s); });
+    // the rollout-control QoS: reliable whatever the world topics' (coordinator_node.cc)
+    start_reader_ =
+        MakeReader(MakeTopic(p, &dcada_dds_RolloutStart_desc, protocol::kRolloutStartTopic),
+                   &dcada_dds_RolloutStart_desc, TopicQos(protocol::kRolloutStartTopic), 1,
+                   [this](const void* s) { OnStart(s); });
     // one action topic per robot, written by that robot only
     for (int i = 0; i < protocol::kNumRobots; ++i) {
       action_readers_[static_cast<std::size_t>(i)] = MakeReader(
           MakeTopic(p, &dcada_dds_Action_desc, protocol::ActionTopic(i)), &dcada_dds_Action_desc,
-          world_qos_.get(), 1, [this, i](const void* s) { OnAction(i, s); });
+          TopicQos(protocol::ActionTopic(i)), 1, [this, i](const void* s) { OnAction(i, s); });
     }
     rtt_us_.reserve(1 << 16);
   }
@@ -81,6 +83,10 @@ class SimNode : internal::NodeBase {
     });
     WatchLiveliness(control_reader_.get(), "the coordinator");
     heartbeat_ = [this] { PublishStatus(internal::kStateReady); };
+    refresh_live_ = [this] {
+      counters_.steps = sim_.stats().steps;
+      counters_.fallback_actions = sim_.stats().fallback_actions;
+    };
     watch_liveliness_ = true;
     deadline_.MessageReceived(last_message_);
     while (error_.empty() && !ended_) {

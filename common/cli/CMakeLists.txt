@@ -2,6 +2,7 @@ add_library(dcada_cli experiment_flags.cc flag_checks.cc describe_command.cc rol
                       pretrain_command.cc policy_source.cc run_command.cc
                       sweep_command.cc report_command.cc launch_command.cc
                       wire_command.cc qos_sweep_command.cc security_command.cc checkpoint_command.cc
+                      top_command.cc
                       plot_script.cc)
 add_library(dcada::cli ALIAS dcada_cli)
 target_link_libraries(dcada_cli PUBLIC dcada::config dcada::eval dcada::train CLI11::CLI11 spdlog::spdlog

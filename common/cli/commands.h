@@ -61,6 +61,9 @@ struct LaunchOptions {
   std::string world_qos;  ///< QoS profiles per channel (configs/transport/qos.pbtxt)
   std::string team_qos;
   std::string logger_qos;
+  /// per-topic QoS: group profiles, TOPIC=PROFILE overrides, a user QosTable file
+  std::string observation_qos, action_qos, rollout_qos, qos_file;
+  std::vector<std::string> topic_qos;
   std::optional<double> action_timeout_ms;
   std::optional<double> resend_ms;
   std::optional<int> domain;  ///< DDS domain id; default: one free on this machine

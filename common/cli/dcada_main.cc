@@ -22,10 +22,10 @@ int Run(int argc, char** argv) {
   app.add_option("--log-level", log_level, "stderr log level: debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   const std::vector<cli::Subcommand> commands = {
-      cli::RegisterDescribe(app), cli::RegisterRollout(app),   cli::RegisterPretrain(app),
-      cli::RegisterRun(app),      cli::RegisterLaunch(app),    cli::RegisterSweep(app),
-      cli::RegisterReport(app),   cli::RegisterWire(app),      cli::RegisterQosSweep(app),
-      cli::RegisterSecurity(app), cli::RegisterCheckpoint(app)};
+      cli::RegisterDescribe(app), cli::RegisterRollout(app),    cli::RegisterPretrain(app),
+      cli::RegisterRun(app),      cli::RegisterLaunch(app),     cli::RegisterSweep(app),
+      cli::RegisterReport(app),   cli::RegisterWire(app),       cli::RegisterQosSweep(app),
+      cli::RegisterSecurity(app), cli::RegisterCheckpoint(app), cli::RegisterTop(app)};
 
   // --help prints and exits 0; every command-line error exits 2, as documented
   try {

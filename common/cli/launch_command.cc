@@ -199,8 +199,10 @@ bool DiedBySignal(const launch::ChildResult& r) {
 void RefuseExperimentFlags(const LaunchOptions& opts) {
   const RunOptions& r = opts.run;
   const bool any = AnyExperimentFlag(r) || !opts.transport.empty() || !opts.world_qos.empty() ||
-                   !opts.team_qos.empty() || !opts.logger_qos.empty() || opts.action_timeout_ms ||
-                   opts.resend_ms || opts.omit_robot;
+                   !opts.team_qos.empty() || !opts.logger_qos.empty() ||
+                   !opts.observation_qos.empty() || !opts.action_qos.empty() ||
+                   !opts.rollout_qos.empty() || !opts.qos_file.empty() || !opts.topic_qos.empty() ||
+                   opts.action_timeout_ms || opts.resend_ms || opts.omit_robot;
   if (any) {
     throw std::invalid_argument(
         "--resume continues the experiment recorded in " +
@@ -221,6 +223,19 @@ config::Overrides LaunchOverrides(const LaunchOptions& opts) {
   if (!opts.world_qos.empty()) o.world_qos = opts.world_qos;
   if (!opts.team_qos.empty()) o.team_qos = opts.team_qos;
   if (!opts.logger_qos.empty()) o.logger_qos = opts.logger_qos;
+  if (!opts.observation_qos.empty()) o.observation_qos = opts.observation_qos;
+  if (!opts.action_qos.empty()) o.action_qos = opts.action_qos;
+  if (!opts.rollout_qos.empty()) o.rollout_qos = opts.rollout_qos;
+  if (!opts.qos_file.empty()) o.qos_file = opts.qos_file;
+  for (const std::string& spec : opts.topic_qos) {
+    const std::size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+      throw std::invalid_argument("--topic-qos " + spec +
+                                  ": expected TOPIC=PROFILE, e.g. "
+                                  "dcada_world_observation_r2=sensor_data");
+    }
+    o.topic_qos.emplace_back(spec.substr(0, eq), spec.substr(eq + 1));
+  }
   o.action_timeout_ms = opts.action_timeout_ms;
   o.resend_ms = opts.resend_ms;
   return o;
@@ -255,6 +270,19 @@ Subcommand RegisterLaunch(CLI::App& app) {
   cmd->add_option("--qos", opts->world_qos, "QoS profile of the world channel: " + qos);
   cmd->add_option("--team-qos", opts->team_qos, "QoS profile of the team channel");
   cmd->add_option("--logger-qos", opts->logger_qos, "QoS profile of the logger channel");
+  cmd->add_option("--observation-qos", opts->observation_qos,
+                  "QoS profile of the observation topics (default: --qos)");
+  cmd->add_option("--action-qos", opts->action_qos,
+                  "QoS profile of the action topics (default: --qos)");
+  cmd->add_option("--rollout-qos", opts->rollout_qos,
+                  "QoS profile of dcada_world_rollout_start (default: --team-qos)");
+  cmd->add_option("--topic-qos", opts->topic_qos,
+                  "TOPIC=PROFILE: one topic's QoS profile, over its group's (repeatable; "
+                  "replaces the config's topic_qos list)");
+  cmd->add_option("--qos-file", opts->qos_file,
+                  "a QosTable file (as configs/transport/qos.pbtxt) whose profiles are added to "
+                  "the shipped ones or replace them by name")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--action-timeout-ms", opts->action_timeout_ms,
                   "how long the simulator waits for a step's actions (0: for ever)")
       ->check(NonNegative());

@@ -48,6 +48,7 @@ Subcommand RegisterWire(CLI::App& app);
 Subcommand RegisterQosSweep(CLI::App& app);
 Subcommand RegisterSecurity(CLI::App& app);
 Subcommand RegisterCheckpoint(CLI::App& app);
+Subcommand RegisterTop(CLI::App& app);
 
 /// Adds --config (named config_flag), --env, --level and --stress, and --seed when with_seed.
 void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,

@@ -41,6 +41,17 @@ schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   if (o.logger_qos) c.mutable_transport()->set_logger_qos(*o.logger_qos);
   if (o.action_timeout_ms) c.mutable_transport()->set_action_timeout_ms(*o.action_timeout_ms);
   if (o.resend_ms) c.mutable_transport()->set_resend_ms(*o.resend_ms);
+  if (o.observation_qos) c.mutable_transport()->set_observation_qos(*o.observation_qos);
+  if (o.action_qos) c.mutable_transport()->set_action_qos(*o.action_qos);
+  if (o.rollout_qos) c.mutable_transport()->set_rollout_qos(*o.rollout_qos);
+  for (const auto& [topic, profile] : o.topic_qos) {
+    schema::TopicQosProto* e = c.mutable_transport()->add_topic_qos();
+    e->set_topic(topic);
+    e->set_profile(profile);
+  }
+  if (o.qos_file) {
+    c.mutable_transport()->set_qos_file(std::filesystem::absolute(*o.qos_file).string());
+  }
   return c;
 }
 
@@ -136,7 +147,8 @@ sim::EnvParams ResolveEnv(const std::vector<Layer>& top, const schema::Experimen
   return internal::EnvFromProto(env, kind);
 }
 
-Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides& overrides) {
+Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides& overrides,
+                   const std::filesystem::path& base_dir) {
   // defaults, then the user's file, then the flags
   const auto& defaults = internal::DefaultExperiment();
   const schema::ExperimentConfig flags = FlagsConfig(overrides);
@@ -164,7 +176,7 @@ Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides
   e.budget = exp.UInt("budget", 1, kMaxBudget);
   e.checkpoint = SubstituteEnv(exp.String("checkpoint", Presence::kOptional), env_name);
   e.env = ResolveEnv(top, merged, kind);
-  e.transport = internal::ResolveTransport(exp.Child("transport"));
+  e.transport = internal::ResolveTransport(exp.Child("transport"), base_dir);
   e.max_batch = static_cast<int>(exp.Int("max_batch", {1, kMaxBatch}));
   e.checkpoint_episodes = static_cast<int>(exp.Int("checkpoint_episodes", {0, 1000000}));
   return e;
@@ -174,15 +186,15 @@ Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides
 
 Experiment LoadExperiment(const std::optional<std::filesystem::path>& file,
                           const Overrides& overrides) {
-  if (!file) return Resolve(nullptr, overrides);
+  if (!file) return Resolve(nullptr, overrides, std::filesystem::current_path());
   const auto user = internal::ParseFile<schema::ExperimentConfig>(*file);
-  return Resolve(&user, overrides);
+  return Resolve(&user, overrides, std::filesystem::absolute(*file).parent_path());
 }
 
 Experiment LoadExperimentText(std::string_view text, std::string_view source,
                               const Overrides& overrides) {
   const auto user = internal::ParseTextAs<schema::ExperimentConfig>(text, std::string(source));
-  return Resolve(&user, overrides);
+  return Resolve(&user, overrides, std::filesystem::current_path());
 }
 
 std::string ExperimentToText(const Experiment& experiment) {

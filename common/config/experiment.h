@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "common/config/method_params.h"
 #include "common/config/transport.h"
@@ -59,6 +61,13 @@ struct Overrides {
   std::optional<std::string> logger_qos;
   std::optional<double> action_timeout_ms;
   std::optional<double> resend_ms;
+  // per-topic QoS (--observation-qos, --action-qos, --rollout-qos, --topic-qos TOPIC=PROFILE,
+  // --qos-file: relative to the working directory)
+  std::optional<std::string> observation_qos;
+  std::optional<std::string> action_qos;
+  std::optional<std::string> rollout_qos;
+  std::vector<std::pair<std::string, std::string>> topic_qos;  ///< replaces the file's list
+  std::optional<std::string> qos_file;
 };
 
 /// Resolves a run: the embedded configs/experiments/default.pbtxt, then `file` (field-wise;

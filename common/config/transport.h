@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace dcada::config {
@@ -23,6 +25,35 @@ struct QosProfile {
   bool operator==(const QosProfile&) const = default;
 };
 
+/// The QoS groups of a run's topics (docs/DISTRIBUTED.md §QoS per topic). The control plane
+/// (dcada_log_status_*, dcada_log_control) is in none: it keeps its fixed control QoS.
+enum class TopicGroup { kObservations, kActions, kRolloutControl, kTeam, kLogger };
+
+/// One topic's own profile, overriding its group's.
+struct TopicQos {
+  std::string topic;
+  QosProfile qos;
+  bool operator==(const TopicQos&) const = default;
+};
+
+/// The DDS QoS events of one topic's readers and writers, as Cyclone counts them (cumulative
+/// total counts; docs/DISTRIBUTED.md §QoS events): proc/<name>.json per process, summary.json
+/// summed over the processes.
+struct QosEvents {
+  std::uint64_t offered_deadline_missed = 0;     ///< writers
+  std::uint64_t requested_deadline_missed = 0;   ///< readers
+  std::uint64_t liveliness_lost = 0;             ///< writers
+  std::uint64_t liveliness_not_alive = 0;        ///< readers: times a writer became not alive
+  std::uint64_t offered_incompatible_qos = 0;    ///< writers
+  std::uint64_t requested_incompatible_qos = 0;  ///< readers
+  int last_policy_id = 0;  ///< of the last incompatible QoS (DDS_*_QOS_POLICY_ID); 0: none
+  void Add(const QosEvents& o);
+  bool Any() const;
+  /// The counts with their names in the result files, in this order (last_policy_id last).
+  std::vector<std::pair<std::string_view, std::int64_t>> Named() const;
+  bool operator==(const QosEvents&) const = default;
+};
+
 /// What the simulator applies for a robot whose action did not arrive in time.
 enum class Fallback { kZero, kHold };
 
@@ -30,6 +61,12 @@ enum class Fallback { kZero, kHold };
 struct TransportParams {
   std::string profile;  ///< Cyclone DDS XML profile configs/transport/<profile>.xml
   QosProfile world, team, logger;
+  /// the groups' profiles: observations and actions default to world, rollout control to team
+  QosProfile observation, action, rollout;
+  std::vector<TopicQos> topic_qos;  ///< per-topic overrides, in config order
+  /// the profiles of qos_file and the inline ones that are not shipped ones (new names, or a
+  /// shipped name with other values), in order: the resolved experiment records them inline
+  std::vector<QosProfile> user_profiles;
   double action_timeout_ms = 0;  ///< 0: wait for every action (up to robot_timeout_s)
   /// the simulator sends a step's observations again to the robots whose actions are this
   /// late, and every resent observation is answered again (a lost sample on a best-effort world
@@ -61,5 +98,14 @@ std::vector<std::string> QosProfileNames();
 /// A QoS profile; throws ConfigError naming the allowed profiles when unknown.
 QosProfile LoadQosProfile(std::string_view name);
 std::string_view FallbackName(Fallback fallback);
+
+/// The topics whose QoS a config can set (every topic of a run but the control plane's), in
+/// the order of the groups.
+std::vector<std::string> QosTopicNames();
+/// The group of a topic of QosTopicNames; false for any other name.
+bool QosTopicGroup(std::string_view topic, TopicGroup* group);
+std::string_view TopicGroupName(TopicGroup group);
+/// The QoS a topic of QosTopicNames gets: its own override, else its group's profile.
+const QosProfile& TopicQosProfile(const TransportParams& t, std::string_view topic);
 
 }  // namespace dcada::config

@@ -61,6 +61,16 @@ struct NodeCounters {
   double rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;
   std::uint64_t written = 0;  ///< samples written, all topics but the process status
   std::map<std::string, TopicCounters> topics;  ///< per topic written, the status included
+  /// per topic read or written: the QoS events of its readers and writers (at the end)
+  std::map<std::string, config::QosEvents> qos_events;
+};
+
+/// The coordinator's progress, for RUN/proc/coordinator.live.json (dcada top).
+struct LiveProgress {
+  std::uint64_t steps_used = 0;
+  std::uint64_t budget = 0;
+  std::uint64_t nominal_episodes = 0;
+  std::uint64_t rollouts = 0;
 };
 
 /// A node's run: runs its node until the run is over and returns its counters; throws

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "common/dds/node_files.h"
 #include "common/dds/stop_signal.h"
 #include "common/protocol/topics.h"
 
@@ -60,10 +61,8 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       participant_(options.domain, config::TransportProfileXml(transport_.profile),
                    SecurityQos(options.security_dir, ProcessName(role, options.robot)).get()),
       runner_(participant_.get()),
-      world_qos_(MakeQos(transport_.world)),
-      team_qos_(MakeQos(transport_.team)),
-      logger_qos_(MakeQos(transport_.logger)),
-      control_qos_(ControlQos(transport_.liveliness_lease_s)) {
+      control_qos_(ControlQos(transport_.liveliness_lease_s)),
+      started_unix_ms_(UnixMillisNow()) {
   // the process's own status topic: only the coordinator reads it (and tools that watch)
   status_topic_ = MakeTopic(participant_.get(), &dcada_dds_ProcessStatus_desc,
                             protocol::StatusTopic(ProcessName(role, options.robot)));
@@ -93,6 +92,79 @@ std::unique_ptr<SampleReader> NodeBase::MakeReader(dds_entity_t topic,
   return r;
 }
 
+const dds_qos_t* NodeBase::TopicQos(const std::string& topic) {
+  auto it = topic_qos_.find(topic);
+  if (it == topic_qos_.end()) {
+    it = topic_qos_.emplace(topic, MakeQos(config::TopicQosProfile(transport_, topic))).first;
+  }
+  return it->second.get();
+}
+
+dds_liveliness_changed_status_t NodeBase::LivelinessStatus(dds_entity_t reader) {
+  dds_liveliness_changed_status_t st{};
+  if (dds_get_liveliness_changed_status(reader, &st) < 0) return st;
+  // (the change since the last read: counted when writers became not alive, not when they
+  // came back or went)
+  if (st.not_alive_count_change <= 0) return st;
+  for (Endpoint& e : endpoints_) {
+    if (e.entity == reader) e.not_alive += static_cast<std::uint64_t>(st.not_alive_count_change);
+  }
+  return st;
+}
+
+void NodeBase::CollectQosEvents() {
+  counters_.qos_events.clear();
+  for (const Endpoint& e : endpoints_) {
+    config::QosEvents q;
+    if (e.writer) {
+      dds_offered_deadline_missed_status_t d{};
+      if (dds_get_offered_deadline_missed_status(e.entity, &d) == 0) {
+        q.offered_deadline_missed = d.total_count;
+      }
+      dds_liveliness_lost_status_t l{};
+      if (dds_get_liveliness_lost_status(e.entity, &l) == 0) q.liveliness_lost = l.total_count;
+      dds_offered_incompatible_qos_status_t i{};
+      if (dds_get_offered_incompatible_qos_status(e.entity, &i) == 0) {
+        q.offered_incompatible_qos = i.total_count;
+        if (i.total_count > 0) q.last_policy_id = static_cast<int>(i.last_policy_id);
+      }
+    } else {
+      dds_requested_deadline_missed_status_t d{};
+      if (dds_get_requested_deadline_missed_status(e.entity, &d) == 0) {
+        q.requested_deadline_missed = d.total_count;
+      }
+      LivelinessStatus(e.entity);  // the transitions since the last read
+      q.liveliness_not_alive = e.not_alive;
+      dds_requested_incompatible_qos_status_t i{};
+      if (dds_get_requested_incompatible_qos_status(e.entity, &i) == 0) {
+        q.requested_incompatible_qos = i.total_count;
+        if (i.total_count > 0) q.last_policy_id = static_cast<int>(i.last_policy_id);
+      }
+    }
+    counters_.qos_events[e.topic].Add(q);
+  }
+}
+
+void NodeBase::MaybeWriteLive(Clock::time_point now, bool force) {
+  if ((!force && now < next_live_) || options_.run_dir.empty()) return;
+  next_live_ = now + std::chrono::seconds(1);
+  if (refresh_live_) refresh_live_();
+  CollectWriterStats();
+  LiveFile live;
+  live.name = ProcessName(role_, options_.robot);
+  live.role = name_;
+  live.state = ended_ ? "ended" : watch_liveliness_ ? "running" : "starting";
+  live.started_unix_ms = started_unix_ms_;
+  live.unix_ms = UnixMillisNow();
+  live.counters = &counters_;
+  if (role_ == Role::kCoordinator) live.progress = &progress_;
+  try {
+    WriteLiveFile(options_.run_dir, live);
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: cannot write proc/{}.live.json: {}", name_, live.name, e.what());
+  }
+}
+
 void NodeBase::WatchLiveliness(const SampleReader* reader, std::string who) {
   runner_.WatchLiveliness(reader->get());
   liveliness_.push_back({reader, std::move(who)});
@@ -100,8 +172,7 @@ void NodeBase::WatchLiveliness(const SampleReader* reader, std::string who) {
 
 void NodeBase::CheckLiveliness(Clock::time_point now) {
   for (Liveliness& l : liveliness_) {
-    dds_liveliness_changed_status_t st{};
-    if (dds_get_liveliness_changed_status(l.reader->get(), &st) < 0) continue;
+    const dds_liveliness_changed_status_t st = LivelinessStatus(l.reader->get());
     const bool alive = st.alive_count > 0;
     if (alive) {
       if (l.lost) {
@@ -199,6 +270,7 @@ void NodeBase::Woke(NodeRunner::Wake wake) {
   if (runner_.matches_changed()) CheckMatches();
   if (watch_liveliness_) {
     const Clock::time_point now = Clock::now();
+    MaybeWriteLive(now);
     if (heartbeat_ && now >= next_heartbeat_) {
       next_heartbeat_ = now + Seconds(transport_.liveliness_lease_s / 3.0);
       heartbeat_();
@@ -245,6 +317,30 @@ void NodeBase::PublishStatus(std::uint8_t state) {
   s.rtt_p50_us = c.rtt_p50_us;
   s.rtt_p99_us = c.rtt_p99_us;
   s.rtt_max_us = c.rtt_max_us;
+  // the QoS events go with the final status only (the coordinator sums them in summary.json)
+  std::vector<dcada_dds_TopicQosEvents> events;
+  if (state == kStateFinal) {
+    for (const auto& [topic, e] : c.qos_events) {
+      if (events.size() >= 32) break;  // the IDL bound; a run has fewer topics per process
+      dcada_dds_TopicQosEvents w{};
+      topic.copy(w.topic, sizeof w.topic - 1);
+      const auto u32 = [](std::uint64_t v) {
+        return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, UINT32_MAX));
+      };
+      w.offered_deadline_missed = u32(e.offered_deadline_missed);
+      w.requested_deadline_missed = u32(e.requested_deadline_missed);
+      w.liveliness_lost = u32(e.liveliness_lost);
+      w.liveliness_not_alive = u32(e.liveliness_not_alive);
+      w.offered_incompatible_qos = u32(e.offered_incompatible_qos);
+      w.requested_incompatible_qos = u32(e.requested_incompatible_qos);
+      w.last_policy_id = e.last_policy_id;
+      events.push_back(w);
+    }
+  }
+  s.qos_events._length = static_cast<std::uint32_t>(events.size());
+  s.qos_events._maximum = s.qos_events._length;
+  s.qos_events._buffer = events.empty() ? nullptr : events.data();
+  s.qos_events._release = false;
   status_writer_->Write(&s);
 }
 
@@ -321,8 +417,11 @@ void NodeBase::WaitForPeers(const std::function<bool()>& ready,
 }
 
 void NodeBase::Finish() {
+  CollectQosEvents();
   PublishStatus(kStateFinal);
   status_writer_->WaitForAcks(std::chrono::milliseconds(2000));
+  ended_ = true;
+  MaybeWriteLive(Clock::now(), /*force=*/true);  // the live file ends as the proc file does
   CollectWriterStats();
 }
 

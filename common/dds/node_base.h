@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,6 +82,21 @@ class NodeBase {
   /// On a failure: tells the others (status "failed"), then throws the error.
   [[noreturn]] void Abort();
 
+  /// The QoS of a topic of the run (config::TopicQosProfile: its override, else its group's
+  /// profile), made once per topic and owned by the node.
+  const dds_qos_t* TopicQos(const std::string& topic);
+  /// Reads the liveliness-changed status of a reader of this node, counting its writers'
+  /// transitions to not alive into that reader's QoS events (every read goes through here).
+  dds_liveliness_changed_status_t LivelinessStatus(dds_entity_t reader);
+  /// Fills counters_.qos_events (per topic, every reader and writer of the node) from
+  /// Cyclone's cumulative status counts.
+  void CollectQosEvents();
+  /// Called about once per second before RUN/proc/<name>.live.json is written (dcada top): a
+  /// node copies its machine's live counters into counters_ here (cheap ones only).
+  std::function<void()> refresh_live_;
+  /// The coordinator's progress for the live file (steps_used, budget, episodes, rollouts).
+  LiveProgress progress_;
+
   /// A writer whose samples, bytes and retransmits end up in counters_.topics; the run has
   /// `readers` readers of it (at least; exactly if `exact`: a topic only they may read).
   std::unique_ptr<Writer> MakeWriter(dds_entity_t topic, const dds_topic_descriptor_t* desc,
@@ -97,7 +113,7 @@ class NodeBase {
   std::string name_;
   Participant participant_;
   NodeRunner runner_;
-  QosPtr world_qos_, team_qos_, logger_qos_, control_qos_;
+  QosPtr control_qos_;
   dds_entity_t status_topic_ = 0;
   dds_entity_t control_topic_ = 0;
   std::unique_ptr<Writer> status_writer_;
@@ -113,6 +129,11 @@ class NodeBase {
  private:
   /// Fills counters_.topics from every writer made by MakeWriter.
   void CollectWriterStats();
+  /// Writes RUN/proc/<name>.live.json when a second has passed since the last time (or now).
+  void MaybeWriteLive(Clock::time_point now, bool force = false);
+  std::map<std::string, QosPtr> topic_qos_;
+  Clock::time_point next_live_{};
+  std::int64_t started_unix_ms_ = 0;
   /// One reader or writer and the peers the run gives it.
   struct Endpoint {
     dds_entity_t entity = 0;
@@ -121,6 +142,7 @@ class NodeBase {
     int peers = 0;
     bool exact = true;
     std::vector<dds_instance_handle_t> allowed;  ///< matched at the lock, sorted
+    std::uint64_t not_alive = 0;                 ///< readers: writers that became not alive
   };
   struct Liveliness {
     const SampleReader* reader = nullptr;

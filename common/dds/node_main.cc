@@ -11,51 +11,10 @@
 #include "common/core/build_info.h"
 #include "common/dds/node.h"
 #include "common/dds/node_base.h"
+#include "common/dds/node_files.h"
 #include "common/dds/stop_signal.h"
 
 namespace dcada::dds {
-namespace {
-
-// per topic this process wrote: samples, serialized bytes, Cyclone's retransmit statistics
-nlohmann::ordered_json TopicsJson(const NodeCounters& c) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& [name, t] : c.topics) {
-    j[name] = {{"samples", t.samples},
-               {"serialized_bytes", t.serialized_bytes},
-               {"rexmit_bytes", t.rexmit_bytes},
-               {"throttle_count", t.throttle_count}};
-  }
-  return j;
-}
-
-nlohmann::ordered_json CountersJson(const NodeCounters& c) {
-  return {{"received", c.received},
-          {"observations", c.observations},
-          {"foreign_observations", c.foreign_observations},
-          {"actions", c.actions},
-          {"dropped", c.dropped},
-          {"malformed", c.malformed},
-          {"gradient_updates", c.gradient_updates},
-          {"accepted_updates", c.accepted_updates},
-          {"perturbations", c.perturbations},
-          {"steps", c.steps},
-          {"batches", c.batches},
-          {"lock_steps", c.lock_steps},
-          {"fallback_actions", c.fallback_actions},
-          {"late_actions", c.late_actions},
-          {"resent", c.resent},
-          {"repeated_actions", c.repeated_actions},
-          {"steps_skipped", c.steps_skipped},
-          {"wakeups", c.wakeups},
-          {"idle_wakeups", c.idle_wakeups},
-          {"step_rtt_p50_us", c.rtt_p50_us},
-          {"step_rtt_p99_us", c.rtt_p99_us},
-          {"step_rtt_max_us", c.rtt_max_us},
-          {"samples_written", c.written},
-          {"topics", TopicsJson(c)}};
-}
-
-}  // namespace
 
 int NodeMain(int argc, char** argv, Role role, NodeRun run) {
   const char* what = role == Role::kSimulator ? "the simulator server"
@@ -114,7 +73,7 @@ int NodeMain(int argc, char** argv, Role role, NodeRun run) {
     options.experiment = config::LoadExperiment(config_path);
     const NodeCounters counters = run(options);
     proc["status"] = "ok";
-    proc["counters"] = CountersJson(counters);
+    proc["counters"] = internal::CountersJson(counters, options.experiment.transport);
   } catch (const config::ConfigError& e) {
     spdlog::error("error: {}", e.what());
     proc["status"] = "failed";

@@ -54,6 +54,24 @@ Json Array(const std::array<T, N>& a) {
   return j;
 }
 
+// the QoS events summed over every topic, then per topic the topics that had any (an
+// undisturbed run has none: its summary is the in-process run's)
+Json QosEventsJson(const std::map<std::string, config::QosEvents>& events) {
+  config::QosEvents total;
+  for (const auto& [topic, e] : events) total.Add(e);
+  const auto counts = [](const config::QosEvents& e) {
+    Json j = Json::object();
+    for (const auto& [name, value] : e.Named()) j[std::string(name)] = value;
+    return j;
+  };
+  Json j = counts(total);
+  j["topics"] = Json::object();
+  for (const auto& [topic, e] : events) {
+    if (e.Any()) j["topics"][topic] = counts(e);
+  }
+  return j;
+}
+
 Json RolloutLine(sim::EnvKind kind, const coord::RolloutRecord& r) {
   Json j;
   j["purpose"] = PurposeName(r.purpose);
@@ -239,6 +257,7 @@ RunSummary FinishSummary(const config::Experiment& experiment,
   s.dropped_simulator = peers.dropped_simulator;
   s.dropped_robots = peers.dropped_robots;
   s.fallback_actions = peers.fallback_actions;
+  s.qos_events = peers.qos_events;
   s.dropped_coordinator = coordinator.stats().dropped();
   s.gradient_updates = peers.gradient_updates;
   s.wall_seconds = wall_seconds;
@@ -284,6 +303,7 @@ std::string SummaryJson(const RunSummary& s) {
                            {"robots", s.dropped_robots},
                            {"coordinator", s.dropped_coordinator}};
   j["fallback_actions"] = s.fallback_actions;
+  j["qos_events"] = QosEventsJson(s.qos_events);
   j["task_metric"] = {{"name", s.task_metric}, {"values", s.task_metric_values}};
   j["policy"] = s.policy_source;
   j["config_hash"] = s.config_hash;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -60,6 +61,8 @@ struct RunSummary {
   /// missing actions the simulator replaced by its fallback (a best-effort world channel with an
   /// action timeout; 0 means every step ran with the robots' own actions)
   std::uint64_t fallback_actions = 0;
+  /// the DDS QoS events per topic over every process (a distributed run; none in one process)
+  std::map<std::string, config::QosEvents> qos_events;
   std::string task_metric;                 ///< delivered, rescued or coverage
   std::vector<double> task_metric_values;  ///< per counted nominal episode
   std::string policy_source;
@@ -75,6 +78,8 @@ struct PeerCounters {
   std::uint64_t fallback_actions = 0;               ///< the simulator's (robot x world) fallbacks
   std::uint64_t dropped_robots = 0;                 ///< summed over the robots
   std::array<std::uint64_t, 4> gradient_updates{};  ///< per robot
+  /// per topic, summed over the processes (DDS only; none in one process)
+  std::map<std::string, config::QosEvents> qos_events;
 };
 
 /// The environment's named counters of a report, with the names and in the order of

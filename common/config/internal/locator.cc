@@ -61,6 +61,11 @@ std::string FlagName(const std::string& path) {
   if (path == "transport.team_qos") return "--team-qos";
   if (path == "transport.logger_qos") return "--logger-qos";
   if (path == "transport.action_timeout_ms") return "--action-timeout-ms";
+  if (path == "transport.observation_qos") return "--observation-qos";
+  if (path == "transport.action_qos") return "--action-qos";
+  if (path == "transport.rollout_qos") return "--rollout-qos";
+  if (path == "transport.qos_file") return "--qos-file";
+  if (path.rfind("transport.topic_qos", 0) == 0) return "--topic-qos";
   if (path == "max_batch") return "--max-batch";
   return "--" + path;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // internal: the transport section of an experiment, checked and converted
 
+#include <filesystem>
+
 #include "common/config/internal/checker.h"
 #include "common/config/transport.h"
 #include "common/schema/transport.pb.h"
@@ -8,8 +10,8 @@
 namespace dcada::config::internal {
 
 // every field of a merged TransportConfig (checked by c) present and valid; the QoS names
-// resolved
-TransportParams ResolveTransport(const Checker& c);
+// resolved (qos_file relative to base_dir: the experiment file's directory)
+TransportParams ResolveTransport(const Checker& c, const std::filesystem::path& base_dir);
 
 // the names and values (profiles by name), so that resolving it again gives the same params
 schema::TransportConfig TransportToProto(const TransportParams& t);
