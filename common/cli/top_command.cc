@@ -1,5 +1,5 @@
 // `dcada top RUN_DIR`: a live view of a distributed run from the files its processes write
-// (RUN/proc/<name>.live.json about once a second, proc/<name>.json at exit, restarts.jsonl,
+// (RUN/live/<name>.json about once a second, proc/<name>.json at exit, restarts.jsonl,
 // summary.json): no DDS participant joins the run (docs/DISTRIBUTED.md §dcada top)
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -77,17 +77,11 @@ Snapshot Look(const fs::path& dir, const Snapshot* previous) {
                   std::chrono::system_clock::now().time_since_epoch())
                   .count();
   std::map<std::string, Json> live, final_proc;
-  if (fs::is_directory(dir / "proc")) {
-    for (const fs::directory_entry& e : fs::directory_iterator(dir / "proc")) {
-      const std::string file = e.path().filename().string();
-      const auto j = ReadJson(e.path());
-      if (!j) continue;
-      constexpr std::string_view kLive = ".live.json";
-      if (file.size() > kLive.size() && file.ends_with(kLive)) {
-        live[file.substr(0, file.size() - kLive.size())] = *j;
-      } else if (file.ends_with(".json")) {
-        final_proc[file.substr(0, file.size() - 5)] = *j;
-      }
+  for (const auto& [sub, files] : {std::pair{"live", &live}, std::pair{"proc", &final_proc}}) {
+    if (!fs::is_directory(dir / sub)) continue;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir / sub)) {
+      if (e.path().extension() != ".json") continue;
+      if (const auto j = ReadJson(e.path())) (*files)[e.path().stem().string()] = *j;
     }
   }
   const auto summary = ReadJson(dir / "summary.json");

@@ -65,7 +65,7 @@ struct NodeCounters {
   std::map<std::string, config::QosEvents> qos_events;
 };
 
-/// The coordinator's progress, for RUN/proc/coordinator.live.json (dcada top).
+/// The coordinator's progress, for RUN/live/coordinator.json (dcada top).
 struct LiveProgress {
   std::uint64_t steps_used = 0;
   std::uint64_t budget = 0;

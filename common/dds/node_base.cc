@@ -161,7 +161,7 @@ void NodeBase::MaybeWriteLive(Clock::time_point now, bool force) {
   try {
     WriteLiveFile(options_.run_dir, live);
   } catch (const std::exception& e) {
-    spdlog::warn("{}: cannot write proc/{}.live.json: {}", name_, live.name, e.what());
+    spdlog::warn("{}: cannot write live/{}.json: {}", name_, live.name, e.what());
   }
 }
 

@@ -91,7 +91,7 @@ class NodeBase {
   /// Fills counters_.qos_events (per topic, every reader and writer of the node) from
   /// Cyclone's cumulative status counts.
   void CollectQosEvents();
-  /// Called about once per second before RUN/proc/<name>.live.json is written (dcada top): a
+  /// Called about once per second before RUN/live/<name>.json is written (dcada top): a
   /// node copies its machine's live counters into counters_ here (cheap ones only).
   std::function<void()> refresh_live_;
   /// The coordinator's progress for the live file (steps_used, budget, episodes, rollouts).
@@ -129,7 +129,7 @@ class NodeBase {
  private:
   /// Fills counters_.topics from every writer made by MakeWriter.
   void CollectWriterStats();
-  /// Writes RUN/proc/<name>.live.json when a second has passed since the last time (or now).
+  /// Writes RUN/live/<name>.json when a second has passed since the last time (or now).
   void MaybeWriteLive(Clock::time_point now, bool force = false);
   std::map<std::string, QosPtr> topic_qos_;
   Clock::time_point next_live_{};

@@ -113,9 +113,9 @@ void WriteLiveFile(const std::filesystem::path& run_dir, const LiveFile& live) {
                    {"samples_written", c.written},
                    {"wakeups", c.wakeups},
                    {"topics", TopicsJson(c)}};
-  const std::filesystem::path dir = run_dir / "proc";
+  const std::filesystem::path dir = run_dir / "live";
   std::filesystem::create_directories(dir);
-  core::WriteFileAtomic(dir / (live.name + ".live.json"), j.dump(2) + "\n");
+  core::WriteFileAtomic(dir / (live.name + ".json"), j.dump(2) + "\n");
 }
 
 std::int64_t UnixMillisNow() {

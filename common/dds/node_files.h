@@ -1,6 +1,7 @@
 #pragma once
 // internal: what a node writes into its run directory: RUN/proc/<name>.json at exit (NodeMain)
-// and RUN/proc/<name>.live.json about once a second during the run (NodeBase; dcada top)
+// and RUN/live/<name>.json about once a second during the run (NodeBase; dcada top). The live
+// files are a directory of their own: the readers of proc/ (dcada wire, qos-sweep) sum its files
 
 #include <cstdint>
 #include <filesystem>
@@ -19,7 +20,7 @@ nlohmann::ordered_json CountersJson(const NodeCounters& c, const config::Transpo
 /// One topic's QoS events as JSON (proc files, summary.json).
 nlohmann::ordered_json QosEventsJson(const config::QosEvents& e);
 
-/// What RUN/proc/<name>.live.json holds; written atomically.
+/// What RUN/live/<name>.json holds; written atomically.
 struct LiveFile {
   std::string name;  ///< the process's file name
   std::string role;

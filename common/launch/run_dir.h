@@ -12,10 +12,20 @@ namespace dcada::launch {
 /// What `dcada run` and `dcada launch` write into a run directory: an earlier run's results
 /// make the directory taken unless they are overwritten (docs/DISTRIBUTED.md §The run
 /// directory).
-inline constexpr std::string_view kRunDirEntries[] = {
-    "summary.json", "episodes.jsonl", "metadata.json", "processes.json", "experiment.pbtxt",
-    "proc",         "logs",           "capture.pcap",  "wire.json",      "wire.md",
-    "security",     "journal",        "restarts.jsonl"};
+inline constexpr std::string_view kRunDirEntries[] = {"summary.json",
+                                                      "episodes.jsonl",
+                                                      "metadata.json",
+                                                      "processes.json",
+                                                      "experiment.pbtxt",
+                                                      "proc",
+                                                      "logs",
+                                                      "capture.pcap",
+                                                      "wire.json",
+                                                      "wire.md",
+                                                      "security",
+                                                      "journal",
+                                                      "restarts.jsonl",
+                                                      "live"};
 
 /// The lock file of a run directory (a FileLock: the holder's pid).
 inline constexpr std::string_view kRunDirLockFile = ".lock";

@@ -21,3 +21,8 @@ add_dependencies(dds_restart_test dcada dcada_sim_server dcada_robot_agent dcada
 dcada_add_test(dds_loss_test LABEL fault TIMEOUT 300 SOURCES loss_test.cc
                LIBS dcada::launch nlohmann_json::nlohmann_json)
 add_dependencies(dds_loss_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
+# per-topic QoS overrides, their DDS events (a missed deadline, an incompatible reader) in the
+# proc files and summary.json, and dcada top during and after the run
+dcada_add_test(dds_qos_test LABEL integration TIMEOUT 300 SOURCES qos_test.cc
+               LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
+add_dependencies(dds_qos_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
