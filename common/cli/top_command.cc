@@ -64,15 +64,18 @@ const std::vector<std::string>& ProcessOrder() {
 // one look at the run directory
 struct Snapshot {
   std::int64_t unix_ms = 0;
-  Json view;  // what is printed: run, processes, topics
   std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> topic_totals;  // samples, bytes
   std::uint64_t steps_used = 0;
 };
 
 double Rate(double delta, double seconds) { return seconds > 0 ? delta / seconds : 0.0; }
 
-Snapshot Look(const fs::path& dir, const Snapshot* previous) {
-  Snapshot s;
+// what is printed (run, processes, topics) from dir, its totals into out (cleared first);
+// rates against previous when given
+Json Look(const fs::path& dir, const Snapshot* previous, Snapshot* out) {
+  Snapshot& s = *out;
+  s.topic_totals.clear();
+  Json view = Json::object();
   s.unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                   std::chrono::system_clock::now().time_since_epoch())
                   .count();
@@ -129,7 +132,7 @@ Snapshot Look(const fs::path& dir, const Snapshot* previous) {
   run["episodes"] = episodes;
   run["rollouts"] = rollouts;
   run["restarts"] = CountLines(dir / "restarts.jsonl");
-  s.view["run"] = run;
+  view["run"] = run;
 
   // the processes: live state, the exit status once its proc file is there
   Json procs = Json::array();
@@ -166,7 +169,7 @@ Snapshot Look(const fs::path& dir, const Snapshot* previous) {
     }
     procs.push_back(p);
   }
-  s.view["processes"] = procs;
+  view["processes"] = procs;
 
   // per topic: the application's samples and serialized bytes, and their rates
   Json topics = Json::object();
@@ -192,8 +195,8 @@ Snapshot Look(const fs::path& dir, const Snapshot* previous) {
                      {"samples_per_s", samples_s},
                      {"bytes_per_s", bytes_s}};
   }
-  s.view["topics"] = topics;
-  return s;
+  view["topics"] = topics;
+  return view;
 }
 
 std::string Fixed(double v, int digits) {
@@ -238,19 +241,23 @@ void PrintText(const Json& v, std::ostream& out) {
 int RunTop(const TopOptions& opts, std::ostream& out) {
   const fs::path dir = opts.run_dir;
   if (!(opts.interval_s > 0)) throw std::invalid_argument("--interval: must be positive");
-  std::optional<Snapshot> previous;
+  // two snapshots, the newest and the one before, swapped at each refresh
+  Snapshot snapshots[2];
+  Snapshot* now = &snapshots[0];
+  Snapshot* previous = nullptr;
   const launch::StopSignals stop;
   for (;;) {
-    Snapshot now = Look(dir, previous ? &*previous : nullptr);
+    const Json view = Look(dir, previous, now);
     if (opts.json) {
-      out << now.view.dump() << "\n";
+      out << view.dump() << "\n";
     } else {
       if (!opts.once) out << "\x1b[H\x1b[2J";  // home and clear, as top does
-      PrintText(now.view, out);
+      PrintText(view, out);
     }
     out.flush();
-    if (opts.once || now.view["run"]["state"] == "finished") return 0;
-    previous = std::move(now);
+    if (opts.once || view["run"]["state"] == "finished") return 0;
+    previous = now;
+    now = now == &snapshots[0] ? &snapshots[1] : &snapshots[0];
     const auto until =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(opts.interval_s);
     while (std::chrono::steady_clock::now() < until) {

@@ -116,6 +116,7 @@ std::vector<QosProfile> RunProfiles(const Checker& c, const std::filesystem::pat
 
 std::vector<std::string> Names(const std::vector<QosProfile>& profiles) {
   std::vector<std::string> names;
+  names.reserve(profiles.size());
   for (const QosProfile& q : profiles) names.push_back(q.name);
   return names;
 }
@@ -226,6 +227,7 @@ bool QosEvents::Any() const { return !(*this == QosEvents{}); }
 
 std::vector<std::string> QosTopicNames() {
   std::vector<std::string> names;
+  names.reserve(2 * sim::kNumRobots + 6);
   for (int r = 0; r < sim::kNumRobots; ++r) names.push_back(protocol::ObservationTopic(r));
   for (int r = 0; r < sim::kNumRobots; ++r) names.push_back(protocol::ActionTopic(r));
   names.emplace_back(protocol::kRolloutStartTopic);
@@ -319,11 +321,7 @@ std::string_view TransportProfileXml(std::string_view name) {
   return *text;
 }
 
-std::vector<std::string> QosProfileNames() {
-  std::vector<std::string> names;
-  for (const QosProfile& q : QosTable().profiles) names.push_back(q.name);
-  return names;
-}
+std::vector<std::string> QosProfileNames() { return Names(QosTable().profiles); }
 
 QosProfile LoadQosProfile(std::string_view name) {
   for (const QosProfile& q : QosTable().profiles) {
