@@ -41,3 +41,8 @@ foreach(variant "two;on" "five;off")
     LABELS multihost SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "DCADA_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endforeach()
+# per-topic QoS overrides, their DDS events (a missed deadline, an incompatible reader) in the
+# proc files and summary.json, and dcada top during and after the run
+dcada_add_test(dds_qos_test LABEL integration TIMEOUT 300 SOURCES qos_test.cc
+               LIBS dcada::dds dcada::launch dcada::config nlohmann_json::nlohmann_json)
+add_dependencies(dds_qos_test dcada dcada_sim_server dcada_robot_agent dcada_coordinator)
