@@ -190,12 +190,12 @@ echo "netns_testbed: split run took $((SECONDS - start)) s"
 
 split="$out/host-a/episodes.jsonl"
 if [ "$capture" = 1 ]; then
-  pcaps=()
+  # every host captured what it sent: merged, each datagram counts once
+  others=()
   for n in "${host_names[@]}"; do
-    [ "$n" = a ] && continue
-    for f in "$out/host-$n"/capture*.pcap; do pcaps+=(--pcap "$f"); done
+    [ "$n" = a ] || others+=(--host-dir "$out/host-$n")
   done
-  "$dcada" wire "$out/host-a" "${pcaps[@]}" > "$out/wire-team.txt"
+  "$dcada" wire "$out/host-a" "${others[@]}" > "$out/wire-team.txt"
   echo "netns_testbed: wire analysis in $out/host-a/wire.json (team channel: $(cat "$out/wire-team.txt"))"
 fi
 if [ "$loopback" = 1 ]; then

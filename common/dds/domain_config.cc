@@ -9,7 +9,10 @@
 namespace dcada::dds {
 namespace {
 
-constexpr int kIpv4UdpHeaders = 28;  // the IPv4 header without options and the UDP header
+constexpr int kIpv4UdpHeaders = 28;    // the IPv4 header without options and the UDP header
+constexpr int kSecurityMargin = 72;    // room for DDS Security's overhead beyond MaxMessageSize
+constexpr int kFragmentHeaders = 200;  // a DATA_FRAG's RTPS, INFO and security headers
+constexpr int kMinMtu = 1280;  // IPv6's minimum: below it dcada derives no size
 
 bool IsIpv4Address(const std::string& s) {
   in_addr a{};
@@ -25,8 +28,8 @@ int SystemMtu(const std::string& interface) {
   return in >> mtu ? mtu : 0;
 }
 
-DomainConfig MakeDomainConfig(const config::TransportParams& t, const char* env_uri,
-                              MtuLookup mtu) {
+DomainConfig MakeDomainConfig(const config::TransportParams& t, const char* env_uri, MtuLookup mtu,
+                              bool secured) {
   DomainConfig c;
   std::string base;
   if (t.profile == config::kEnvProfile) {
@@ -60,16 +63,31 @@ DomainConfig MakeDomainConfig(const config::TransportParams& t, const char* env_
   }
   int max_message = t.max_message_size;
   std::string why;
-  if (max_message == 0 && !t.interface.empty() && !IsIpv4Address(t.interface)) {
+  // (a user's file or CYCLONEDDS_URI sets its own sizes: dcada derives none for it)
+  const bool shipped = t.profile != config::kEnvProfile && !config::IsTransportFile(t.profile);
+  int fragment = 0;
+  if (max_message == 0 && shipped && !t.interface.empty() && !IsIpv4Address(t.interface)) {
     const int m = mtu(t.interface);
-    if (m > kIpv4UdpHeaders + 1400) {
+    if (m >= kMinMtu) {
       max_message = m - kIpv4UdpHeaders;
-      why = " (MTU " + std::to_string(m) + " of " + t.interface + " less 28)";
+      why = " (MTU " + std::to_string(m) + " of " + t.interface + " less 28";
+      if (secured) {
+        // Cyclone 0.10 adds DDS Security's prefixes and signatures after sizing a message:
+        // up to 36 bytes over MaxMessageSize were measured with sign (docs/DISTRIBUTED.md)
+        max_message -= kSecurityMargin;
+        fragment = max_message - kFragmentHeaders;
+        why += " and " + std::to_string(kSecurityMargin) + " for DDS Security";
+      }
+      why += ")";
     }
   }
   if (max_message > 0) {
     general += "<MaxMessageSize>" + std::to_string(max_message) + "B</MaxMessageSize>";
     c.added.push_back("MaxMessageSize " + std::to_string(max_message) + " B" + why);
+  }
+  if (fragment > 0) {
+    general += "<FragmentSize>" + std::to_string(fragment) + "B</FragmentSize>";
+    c.added.push_back("FragmentSize " + std::to_string(fragment) + " B");
   }
   std::string discovery;
   if (!t.peers.empty()) {

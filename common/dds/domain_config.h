@@ -28,10 +28,11 @@ using MtuLookup = int (*)(const std::string& interface);
 int SystemMtu(const std::string& interface);
 
 /// The configuration for `t`. `env_uri` is this process's CYCLONEDDS_URI (null when unset),
-/// used by the profile "env" only. Throws std::invalid_argument when "env" finds no
-/// CYCLONEDDS_URI.
+/// used by the profile "env" only; `secured`: the participant uses DDS Security, whose
+/// overhead Cyclone adds beyond MaxMessageSize (a size derived from an MTU leaves room for it).
+/// Throws std::invalid_argument when "env" finds no CYCLONEDDS_URI.
 DomainConfig MakeDomainConfig(const config::TransportParams& t, const char* env_uri,
-                              MtuLookup mtu = &SystemMtu);
+                              MtuLookup mtu = &SystemMtu, bool secured = false);
 
 /// One line for the log: "profile 'udp'; dcada adds: interface veth0, ..."
 std::string DescribeDomainConfig(const DomainConfig& c);

@@ -79,8 +79,9 @@ std::string BytesToHex(const std::uint8_t (&bytes)[32]) {
 }
 
 std::string DomainText(const config::TransportParams& transport, const std::string& node,
-                       std::uint32_t domain) {
-  const DomainConfig c = MakeDomainConfig(transport, std::getenv("CYCLONEDDS_URI"));
+                       std::uint32_t domain, bool secured) {
+  const DomainConfig c =
+      MakeDomainConfig(transport, std::getenv("CYCLONEDDS_URI"), &SystemMtu, secured);
   spdlog::info("{}: DDS domain {} from {}", node, domain, DescribeDomainConfig(c));
   return c.text;
 }
@@ -94,7 +95,8 @@ NodeBase::NodeBase(const NodeOptions& options, Role role)
       transport_(options.experiment.transport),
       role_(role),
       name_(NodeName(role, options.robot)),
-      participant_(options.domain, DomainText(transport_, name_, options.domain),
+      participant_(options.domain,
+                   DomainText(transport_, name_, options.domain, !options.security_dir.empty()),
                    SecurityQos(options.security_dir, ProcessName(role, options.robot)).get()),
       runner_(participant_.get()),
       control_qos_(ControlQos(transport_.liveliness_lease_s)),

@@ -38,7 +38,7 @@ std::string ProcessName(Role role, int robot);
 /// The Cyclone DDS configuration of the run's domain for `transport` (domain_config.h), logged
 /// with what dcada adds to the profile.
 std::string DomainText(const config::TransportParams& transport, const std::string& node,
-                       std::uint32_t domain);
+                       std::uint32_t domain, bool secured);
 
 /// A SHA-256 as 64 lowercase hex digits into 32 bytes (zeros for an empty or invalid text), and
 /// back (empty for zeros).

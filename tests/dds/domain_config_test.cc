@@ -62,6 +62,15 @@ TEST(DomainConfig, InterfaceGetsItsMtu) {
   const DomainConfig by_address = MakeDomainConfig(t, nullptr, &Mtu1500);
   EXPECT_TRUE(Has(by_address.text, "<NetworkInterface address=\"10.0.0.1\"/>"));
   EXPECT_FALSE(Has(Added(by_address, t), "MaxMessageSize"));
+  // DDS Security's overhead comes on top of Cyclone's sizes: room is left for it
+  t.interface = "veth0";
+  const DomainConfig secured = MakeDomainConfig(t, nullptr, &Mtu1500, true);
+  EXPECT_TRUE(Has(secured.text, "<MaxMessageSize>1400B</MaxMessageSize>")) << secured.text;
+  EXPECT_TRUE(Has(secured.text, "<FragmentSize>1200B</FragmentSize>"));
+  // a user's file keeps its own sizes
+  config::TransportParams file = t;
+  file.profile = "/etc/cyclone.xml";
+  EXPECT_FALSE(Has(MakeDomainConfig(file, nullptr, &Mtu1500).text, "MaxMessageSize"));
   t.max_message_size = 9000;
   EXPECT_TRUE(Has(MakeDomainConfig(t, nullptr, &Mtu1500).text, "<MaxMessageSize>9000B<"));
 }
