@@ -553,10 +553,12 @@ int RunLaunch(const LaunchOptions& opts, std::ostream& out) {
   if (!resume) core::WriteFileAtomic(run / "experiment.pbtxt", config::ExperimentToText(exp));
   spdlog::info(
       "launch: {} {} {} {} ({}) seed {} budget {} with {}; transport '{}', {} "
-      "processes on domain {} -> {}",
+      "processes{} on domain {} -> {}",
       sim::EnvName(exp.env.kind), exp.level, config::MethodName(exp.method.kind),
       exp.method.ablation, exp.stress.name, exp.seed, exp.budget, policy_source,
-      exp.transport.profile, opts.omit_robot ? 5 : 6, domain, run.string());
+      exp.transport.profile,
+      host != nullptr ? host->roles.size() : std::size_t{opts.omit_robot ? 5U : 6U},
+      host != nullptr ? " of host " + host->name : std::string(), domain, run.string());
 
   // start and supervise; Ctrl-C and SIGTERM stop the children in order. A process that dies
   // by a signal restarts the run from its newest checkpoint (docs/FAULTS.md §Restart)
