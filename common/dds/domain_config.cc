@@ -12,7 +12,7 @@ namespace {
 constexpr int kIpv4UdpHeaders = 28;    // the IPv4 header without options and the UDP header
 constexpr int kSecurityMargin = 72;    // room for DDS Security's overhead beyond MaxMessageSize
 constexpr int kFragmentHeaders = 200;  // a DATA_FRAG's RTPS, INFO and security headers
-constexpr int kMinMtu = 1280;  // IPv6's minimum: below it dcada derives no size
+constexpr int kMinMtu = 1280;          // IPv6's minimum: below it dcada derives no size
 
 bool IsIpv4Address(const std::string& s) {
   in_addr a{};
