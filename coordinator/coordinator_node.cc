@@ -254,24 +254,23 @@ class CoordinatorNode : internal::NodeBase {
         e.last_policy_id = w.last_policy_id;
       }
     }
+    // a mismatch is refused before the run starts (it waits for every process's ready status)
     const std::string mismatch = IdentityMismatch(s);
     if (!mismatch.empty()) {
-      // refused before the run starts (it waits for every process's ready status)
-      if (locked_) {
-        Fail(mismatch);
-      } else if (early_failure_.empty()) {
-        early_failure_ = mismatch;
-      }
+      FailOrDefer(mismatch);
       return;
     }
     if (s.state == internal::kStateFailed) {
-      const std::string failed =
-          internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)";
-      if (locked_) {
-        Fail(failed);
-      } else if (early_failure_.empty()) {
-        early_failure_ = failed;
-      }
+      FailOrDefer(internal::NodeName(static_cast<Role>(s.role), s.robot) + " failed (see its log)");
+    }
+  }
+
+  // a failure fails the run once the senders are checked; before, the first one waits for it
+  void FailOrDefer(const std::string& failure) {
+    if (locked_) {
+      Fail(failure);
+    } else if (early_failure_.empty()) {
+      early_failure_ = failure;
     }
   }
 

@@ -38,13 +38,7 @@ std::vector<fs::path> RunCaptures(const fs::path& dir) {
 // another host's processes' counts (its proc/) with RUN_DIR's; its summary has none
 void AddHostCounts(const wire::RunCounts& host, wire::RunCounts* counts) {
   for (const auto& [name, n] : host.samples_written) counts->samples_written[name] += n;
-  for (const auto& [topic, t] : host.topics) {
-    wire::AppTopic& a = counts->topics[topic];
-    a.samples += t.samples;
-    a.serialized_bytes += t.serialized_bytes;
-    a.rexmit_bytes += t.rexmit_bytes;
-    a.throttle_count += t.throttle_count;
-  }
+  for (const auto& [topic, t] : host.topics) counts->topics[topic] += t;
 }
 
 // the reason why samples may be missing on the wire: the run's profile drops packets on

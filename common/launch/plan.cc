@@ -8,6 +8,7 @@
 #include "common/config/internal/locator.h"
 #include "common/config/internal/text_source.h"
 #include "common/config/transport.h"
+#include "common/launch/domain.h"
 #include "common/protocol/messages.h"
 #include "common/protocol/topics.h"
 #include "common/schema/launch_plan.pb.h"
@@ -17,18 +18,6 @@ namespace {
 
 using config::internal::Checker;
 using config::internal::Presence;
-
-constexpr int kMaxDomain = 232;  // as launch::kMaxDomainId (domain.h)
-
-std::vector<std::string> Strings(const Checker& c, std::string_view field) {
-  const auto* desc = c.message().GetDescriptor()->FindFieldByName(std::string(field));
-  std::vector<std::string> v;
-  v.reserve(static_cast<std::size_t>(c.Size(field)));
-  for (int i = 0; i < c.Size(field); ++i) {
-    v.push_back(c.message().GetReflection()->GetRepeatedString(c.message(), desc, i));
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -73,9 +62,9 @@ LaunchPlan LoadLaunchPlanText(std::string_view text, const std::filesystem::path
                                  "': no such file (relative paths are read from the plan's "
                                  "directory; every host needs its own copy)");
   }
-  if (check.Has("domain")) plan.domain = static_cast<int>(check.Int("domain", {0, kMaxDomain}));
+  if (check.Has("domain")) plan.domain = static_cast<int>(check.Int("domain", {0, kMaxDomainId}));
   if (check.Has("transport")) plan.transport = check.String("transport");
-  plan.peers = Strings(check, "peer");
+  plan.peers = check.Strings("peer");
   plan.multicast = check.OneOf("multicast", {"", "on", "off"}, Presence::kOptional);
   const std::vector<std::string> roles = RunRoles();
   std::vector<std::string> placed;
@@ -88,7 +77,7 @@ LaunchPlan LoadLaunchPlanText(std::string_view text, const std::filesystem::path
     for (const PlanHost& other : plan.hosts) {
       if (other.name == host.name) h.Fail("name", "duplicate host name '" + host.name + "'");
     }
-    host.roles = Strings(h, "role");
+    host.roles = h.Strings("role");
     for (int k = 0; k < static_cast<int>(host.roles.size()); ++k) {
       const std::string& role = host.roles[static_cast<std::size_t>(k)];
       if (std::find(roles.begin(), roles.end(), role) == roles.end()) {
@@ -101,7 +90,7 @@ LaunchPlan LoadLaunchPlanText(std::string_view text, const std::filesystem::path
       placed.push_back(role);
     }
     host.interface = h.String("interface", Presence::kOptional);
-    host.capture = Strings(h, "capture");
+    host.capture = h.Strings("capture");
     plan.hosts.push_back(std::move(host));
   }
   for (const std::string& role : roles) {

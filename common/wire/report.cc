@@ -60,10 +60,7 @@ AppTopic ChannelApp(const RunCounts& counts, Channel ch) {
   AppTopic sum;
   for (const auto& [name, a] : counts.topics) {
     if (ChannelOfTopic(name) != ch) continue;
-    sum.samples += a.samples;
-    sum.serialized_bytes += a.serialized_bytes;
-    sum.rexmit_bytes += a.rexmit_bytes;
-    sum.throttle_count += a.throttle_count;
+    sum += a;
   }
   return sum;
 }

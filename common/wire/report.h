@@ -19,6 +19,13 @@ struct AppTopic {
   std::uint64_t serialized_bytes = 0;
   std::uint64_t rexmit_bytes = 0;  ///< Cyclone's writer statistics
   std::uint64_t throttle_count = 0;
+  AppTopic& operator+=(const AppTopic& o) {
+    samples += o.samples;
+    serialized_bytes += o.serialized_bytes;
+    rexmit_bytes += o.rexmit_bytes;
+    throttle_count += o.throttle_count;
+    return *this;
+  }
 };
 
 /// What the run's result files say, where they are present.

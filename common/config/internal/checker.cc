@@ -125,6 +125,17 @@ std::string Checker::String(std::string_view field, Presence presence) const {
   return message_->GetReflection()->GetString(*message_, Field(field));
 }
 
+std::vector<std::string> Checker::Strings(std::string_view field) const {
+  const pb::FieldDescriptor* fd = Field(field);
+  const pb::Reflection* refl = message_->GetReflection();
+  std::vector<std::string> v;
+  v.reserve(static_cast<std::size_t>(refl->FieldSize(*message_, fd)));
+  for (int i = 0; i < refl->FieldSize(*message_, fd); ++i) {
+    v.push_back(refl->GetRepeatedString(*message_, fd, i));
+  }
+  return v;
+}
+
 std::string Checker::OneOf(std::string_view field, const std::vector<std::string>& allowed,
                            Presence presence) const {
   if (!Present(field, presence)) return "";

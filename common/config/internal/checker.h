@@ -70,6 +70,8 @@ class Checker {
                      Presence presence = Presence::kRequired) const;
   bool Bool(std::string_view field, Presence presence = Presence::kRequired) const;
   std::string String(std::string_view field, Presence presence = Presence::kRequired) const;
+  // every value of a repeated string field, in order (none when absent)
+  std::vector<std::string> Strings(std::string_view field) const;
   // a string that must be one of allowed: "unknown value 'x'; allowed: a, b"
   std::string OneOf(std::string_view field, const std::vector<std::string>& allowed,
                     Presence presence = Presence::kRequired) const;

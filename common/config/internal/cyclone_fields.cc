@@ -56,12 +56,9 @@ void ResolveCyclone(const Checker& c, TransportParams* t) {
                             "' pins its interface; choose the profile 'udp' or a Cyclone XML "
                             "file to pick one");
   }
-  const pb::FieldDescriptor* peer = c.message().GetDescriptor()->FindFieldByName("peer");
-  const pb::Reflection* reflection = c.message().GetReflection();
-  for (int i = 0; i < c.Size("peer"); ++i) {
-    std::string p = reflection->GetRepeatedString(c.message(), peer, i);
-    if (!PlainToken(p)) c.FailAt("peer", i, kTokenRule);
-    t->peers.push_back(std::move(p));
+  t->peers = c.Strings("peer");
+  for (std::size_t i = 0; i < t->peers.size(); ++i) {
+    if (!PlainToken(t->peers[i])) c.FailAt("peer", static_cast<int>(i), kTokenRule);
   }
   t->multicast = c.OneOf("multicast", {"", "on", "off"}, Presence::kOptional);
   if (t->multicast == "on" && ProfilePinsInterface(t->profile)) {
