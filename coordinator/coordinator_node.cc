@@ -38,7 +38,8 @@ std::string PolicyDescription(const config::Experiment& exp) {
 // ResolvePolicy finds it; empty for the policy initialised from the seed
 std::string PolicySha256(const config::Experiment& exp) {
   const auto file = policy::FindCheckpoint(exp.checkpoint);
-  return file ? config::LoadCheckpoint(*file, exp.env.kind).content_sha256 : std::string();
+  return file ? config::LoadCheckpoint(*file, exp.env.kind, exp.env.world).content_sha256
+              : std::string();
 }
 
 class CoordinatorNode : internal::NodeBase {

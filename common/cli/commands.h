@@ -19,6 +19,7 @@ namespace dcada::cli {
 struct ExperimentFlags {
   std::string config_file;
   std::string env;
+  std::string world;
   std::string level;
   std::string stress;
   std::optional<std::uint64_t> seed;
@@ -113,6 +114,7 @@ struct SweepOptions {
   std::string out;                      ///< sweep directory: runs/..., sweep.json
   std::string shard;                    ///< "K/N": runs with index mod N == K - 1; empty: all
   std::optional<std::uint64_t> budget;  ///< overrides the plan's budget
+  std::string world;                    ///< overrides the plan's world preset (empty: keep)
   std::string command_line;             ///< recorded in sweep.json and every metadata.json
   /// test hook: stop as on SIGINT once this many runs have finished here (0: never)
   std::size_t stop_after_runs = 0;

@@ -16,6 +16,9 @@ void AddExperimentFlags(CLI::App& cmd, ExperimentFlags* flags, bool with_seed,
                  "experiment config (protobuf text, see configs/experiments/); flags override it")
       ->check(CLI::ExistingFile);
   cmd.add_option("--env", flags->env, "environment: warehouse, search_rescue or mapping");
+  cmd.add_option("--world", flags->world,
+                 "world preset: default (configs/envs/<env>.pbtxt) or paper (the published "
+                 "worlds, configs/envs/paper/; their policies in checkpoints/paper/)");
   cmd.add_option("--level", flags->level, "heterogeneity level: H0, H1, H2 or H3");
   cmd.add_option("--stress", flags->stress,
                  "observation stress: clean, noise, dropout, delay or combined");
@@ -63,6 +66,7 @@ std::optional<std::filesystem::path> ExperimentFlags::ConfigPath() const {
 config::Overrides ExperimentFlags::ToOverrides() const {
   config::Overrides o;
   if (!env.empty()) o.env = env;
+  if (!world.empty()) o.world = world;
   if (!level.empty()) o.level = level;
   if (!stress.empty()) o.stress = stress;
   if (seed) o.seed = *seed;

@@ -24,6 +24,7 @@ namespace {
 
 struct PretrainOptions {
   std::string env;
+  std::string world = "default";
   std::string level = "H0";
   std::int64_t steps = 20'000'000;
   std::uint64_t seed = 0;
@@ -80,7 +81,7 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
     throw std::invalid_argument("--env: unknown value '" + opts.env +
                                 "'; allowed: warehouse, search_rescue, mapping");
   }
-  const sim::World world(config::LoadEnvParams(env), config::LoadLevel(opts.level),
+  const sim::World world(config::LoadEnvParams(env, opts.world), config::LoadLevel(opts.level),
                          config::LoadStress("clean"));
   train::A2cConfig cfg;
   cfg.num_envs = opts.num_envs;
@@ -111,8 +112,9 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
         "{:.3f}{}",
         steps, v.reward.mean, v.success_rate, v.progress.mean, is_best ? " (best)" : "");
   };
-  spdlog::info("pretrain: {} under {}, {} joint steps, seed {}, {} envs x {} steps per update",
-               sim::EnvName(env), opts.level, opts.steps, opts.seed, cfg.num_envs, cfg.n_steps);
+  spdlog::info(
+      "pretrain: {} (world {}) under {}, {} joint steps, seed {}, {} envs x {} steps per update",
+      sim::EnvName(env), opts.world, opts.level, opts.steps, opts.seed, cfg.num_envs, cfg.n_steps);
   const auto on_update = [&](const train::UpdateStats& s) {
     const double wall = elapsed();
     train_seconds = wall;
@@ -139,8 +141,8 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
   eval::PolicyController controller(policy);
   const eval::EpisodeSummary sum =
       eval::Summarize(eval::RunEpisodes(world, controller, opts.eval_seed, opts.eval_episodes));
-  config::CheckpointMeta meta =
-      config::MakeMeta(env, opts.command_line, opts.seed, static_cast<std::uint64_t>(opts.steps));
+  config::CheckpointMeta meta = config::MakeMeta(
+      env, opts.command_line, opts.seed, static_cast<std::uint64_t>(opts.steps), opts.world);
   meta.metrics = {{"train_seconds", train_seconds},
                   {"selected_at_steps", static_cast<double>(best.steps)},
                   {"validation_seed", static_cast<double>(opts.validation_seed)},
@@ -161,10 +163,12 @@ int RunPretrain(const PretrainOptions& opts, std::ostream& out) {
 
   // the curve as a picture, when python3 with matplotlib is there
   const std::filesystem::path png = WithSuffix(curve_path, ".png");
-  RunPlotScript("pretrain", "training_curve.py",
-                {curve_path.string(), png.string(),
-                 "A2C pretraining: " + std::string(sim::EnvName(env)) + " " + opts.level},
-                "");
+  RunPlotScript(
+      "pretrain", "training_curve.py",
+      {curve_path.string(), png.string(),
+       "A2C pretraining: " + std::string(sim::EnvName(env)) +
+           (opts.world == "default" ? "" : " (" + opts.world + " world)") + " " + opts.level},
+      "");
 
   nlohmann::ordered_json line;
   line["checkpoint"] = opts.out;
@@ -185,6 +189,10 @@ Subcommand RegisterPretrain(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "pretrain", "A2C pretraining of the shared policy under H0; writes a checkpoint");
   cmd->add_option("--env", opts->env, "warehouse, search_rescue or mapping")->required();
+  cmd->add_option("--world", opts->world,
+                  "world preset: default or paper (docs/SIMULATOR.md §World presets); recorded "
+                  "in the checkpoint")
+      ->capture_default_str();
   cmd->add_option("--out", opts->out, "checkpoint file to write")->required();
   cmd->add_option("--steps", opts->steps, "joint environment steps")
       ->check(WholeNumberOf<std::int64_t>(1))

@@ -64,6 +64,7 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
 
   // every run's experiment is resolved (and so validated) before the first one starts
   std::optional<std::uint64_t> budget = opts.budget ? opts.budget : plan.budget;
+  const std::optional<std::string> world = opts.world.empty() ? plan.world : opts.world;
   PolicyCache policies;
   std::vector<sweep::SweepJob> jobs;
   for (const sweep::RunSpec& spec : runs) {
@@ -75,6 +76,7 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
     o.stress = spec.stress;
     o.seed = spec.seed;
     o.budget = budget;
+    o.world = world;
     sweep::SweepJob job{spec, config::LoadExperiment(plan.config, o), nullptr, "", ""};
     const PolicySource& source = policies.Get(job.experiment);
     job.policy = source.policy.get();
@@ -142,6 +144,7 @@ int RunSweep(const SweepOptions& opts, std::ostream& out) {
                {"text", plan.text}};
   j["shard"] = shard_text.empty() ? Json(nullptr) : Json(shard_text);
   j["budget"] = budget ? Json(*budget) : Json(nullptr);
+  j["world"] = jobs.empty() ? Json(nullptr) : Json(jobs.front().experiment.env.world);
   j["jobs"] = opts.jobs;
   j["command_line"] = opts.command_line;
   j["git_revision"] = core::GitRevision();
@@ -185,6 +188,8 @@ Subcommand RegisterSweep(CLI::App& app) {
   cmd->add_option("--shard", opts->shard,
                   "K/N: only the runs whose index in the plan is K-1 mod N; shards 1/N..N/N "
                   "together are the whole sweep");
+  cmd->add_option("--world", opts->world,
+                  "world preset of every run: default or paper (overrides the plan's world)");
   cmd->add_option("--budget", opts->budget,
                   "joint environment steps per run (overrides the plan's budget)")
       ->check(WholeNumberIn(1, config::kMaxBudget));

@@ -3,6 +3,9 @@ set(DCADA_EMBEDDED_CONFIGS
   configs/envs/warehouse.pbtxt
   configs/envs/search_rescue.pbtxt
   configs/envs/mapping.pbtxt
+  configs/envs/paper/warehouse.pbtxt
+  configs/envs/paper/search_rescue.pbtxt
+  configs/envs/paper/mapping.pbtxt
   configs/heterogeneity.pbtxt
   configs/stress.pbtxt
   configs/methods.pbtxt

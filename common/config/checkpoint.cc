@@ -52,6 +52,7 @@ nn::NamedTensor TensorFromProto(const fs::path& file, const schema::Tensor& p) {
 
 void MetaToProto(const CheckpointMeta& meta, schema::Checkpoint* c) {
   c->set_env(meta.env);
+  if (meta.world != "default") c->set_world(meta.world);
   c->set_layout(meta.layout);
   c->set_layout_hash(meta.layout_hash);
   schema::Provenance* p = c->mutable_provenance();
@@ -68,6 +69,7 @@ CheckpointMeta MetaFromProto(const schema::Checkpoint& c) {
   const schema::Provenance& p = c.provenance();
   CheckpointMeta meta;
   meta.env = c.env();
+  meta.world = c.has_world() ? c.world() : "default";
   meta.layout = c.layout();
   meta.layout_hash = c.layout_hash();
   meta.command = p.command();
@@ -138,6 +140,8 @@ std::string ContentSha256(const schema::Checkpoint& c) {
     b.Str(name);
     b.F64(value);
   }
+  // after every other field, and only when present, so that older files keep their hash
+  if (c.has_world()) b.Str(c.world());
   b.Str(p.notes());
   return security::Sha256Hex(b.bytes());
 }
@@ -228,10 +232,11 @@ schema::Checkpoint ReadProto(const fs::path& file) {
 }  // namespace
 
 CheckpointMeta MakeMeta(sim::EnvKind env, std::string command, std::uint64_t seed,
-                        std::uint64_t steps) {
+                        std::uint64_t steps, std::string_view world) {
   const sim::ObsLayout layout = sim::ObsLayout::For(env);
   CheckpointMeta meta;
   meta.env = std::string(sim::EnvName(env));
+  meta.world = std::string(world);
   meta.layout = layout.Describe();
   meta.layout_hash = layout.Hash();
   meta.command = std::move(command);
@@ -289,8 +294,18 @@ bool RehashCheckpoint(const fs::path& file) {
   return true;
 }
 
-LoadedCheckpoint LoadCheckpoint(const fs::path& file, sim::EnvKind expected_env) {
+LoadedCheckpoint LoadCheckpoint(const fs::path& file, sim::EnvKind expected_env,
+                                std::string_view expected_world) {
   const schema::Checkpoint c = ReadProto(file);
+  const std::string world = c.has_world() ? c.world() : "default";
+  if (world != expected_world) {
+    Fail(file, "checkpoint was trained in world preset '" + world + "' (environment '" + c.env() +
+                   "', layout " + c.layout() + ") but this run uses world '" +
+                   std::string(expected_world) + "' (environment '" +
+                   std::string(sim::EnvName(expected_env)) + "', layout " +
+                   sim::ObsLayout::For(expected_env).Describe() + "); give --world " + world +
+                   " or that world's checkpoint");
+  }
   const sim::ObsLayout expected = sim::ObsLayout::For(expected_env);
   const std::string expected_name(sim::EnvName(expected_env));
   if (c.env() != expected_name || c.layout() != expected.Describe() ||

@@ -28,6 +28,7 @@ class CheckpointError : public std::runtime_error {
 /// What a checkpoint was trained for and how.
 struct CheckpointMeta {
   std::string env;                ///< sim::EnvName of the environment
+  std::string world = "default";  ///< the world preset it was trained in (config::WorldNames)
   std::string layout;             ///< sim::ObsLayout::Describe() of that environment
   std::uint64_t layout_hash = 0;  ///< sim::ObsLayout::Hash()
   std::string command;            ///< the command line that produced it
@@ -40,9 +41,9 @@ struct CheckpointMeta {
   bool operator==(const CheckpointMeta&) const = default;
 };
 
-/// Metadata for `env` (name, layout and hash filled in) created now.
+/// Metadata for `env` in world preset `world` (name, layout and hash filled in) created now.
 CheckpointMeta MakeMeta(sim::EnvKind env, std::string command, std::uint64_t seed,
-                        std::uint64_t steps);
+                        std::uint64_t steps, std::string_view world = "default");
 
 /// Writes policy, metadata and the optional value network as binary protobuf, atomically (a
 /// temporary file in the same directory, then a rename); creates missing parent directories.
@@ -62,11 +63,14 @@ struct LoadedCheckpoint {
 /// Reads a checkpoint and verifies its format, that every weight is finite, its content hash
 /// (SHA-256 of a canonical serialization of every other field, docs/CONFIG.md §Checkpoints),
 /// and its environment, layout text and hash and obs_dim against
-/// sim::ObsLayout::For(expected_env); throws CheckpointError on any mismatch, a missing content
-/// hash, or an unreadable or corrupt file, e.g.
+/// sim::ObsLayout::For(expected_env), and its world preset against expected_world; throws
+/// CheckpointError on any mismatch, a missing content hash, or an unreadable or corrupt file, e.g.
+///   "<file>: checkpoint was trained in world preset 'paper' (environment 'mapping', layout ...)
+///    but this run uses world 'default' (...); give --world paper or that world's checkpoint"
 ///   "<file>: content hash does not match: expected 3f5a0c1d9e2b..., found 77b0e41c5a90...; ..."
 ///   "<file>: policy tensor 'l1.w' has a non-finite value (nan) at index 17".
-LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& file, sim::EnvKind expected_env);
+LoadedCheckpoint LoadCheckpoint(const std::filesystem::path& file, sim::EnvKind expected_env,
+                                std::string_view expected_world = "default");
 
 /// Only the metadata, without any environment check (to inspect a file); the content is checked
 /// as by LoadCheckpoint.

@@ -26,6 +26,7 @@ using internal::Presence;
 schema::ExperimentConfig FlagsConfig(const Overrides& o) {
   schema::ExperimentConfig c;
   if (o.env) c.set_env(*o.env);
+  if (o.world) c.set_world(*o.world);
   if (o.level) c.set_level(*o.level);
   if (o.stress) c.set_stress(*o.stress);
   if (o.method) c.mutable_method()->set_name(*o.method);
@@ -144,14 +145,16 @@ MethodParams ResolveMethod(const std::vector<Layer>& top, const schema::MethodCo
 }
 
 sim::EnvParams ResolveEnv(const std::vector<Layer>& top, const schema::ExperimentConfig& merged,
-                          sim::EnvKind kind) {
-  const auto& file = internal::EnvFile(kind);
+                          sim::EnvKind kind, const std::string& world) {
+  const auto& file = internal::EnvFile(kind, world);
   schema::EnvParamsProto env = file.message;
   internal::OverrideMerge(merged.env_params(), &env);
   Locator locator = FileSubLocator(top, "env_params");
   locator.Add(internal::RootLayer(file));
   internal::ValidateEnv(Checker(locator, env), kind);
-  return internal::EnvFromProto(env, kind);
+  sim::EnvParams params = internal::EnvFromProto(env, kind);
+  params.world = world;
+  return params;
 }
 
 Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides& overrides,
@@ -181,8 +184,13 @@ Experiment Resolve(const Parsed<schema::ExperimentConfig>* user, const Overrides
   e.method = ResolveMethod(top, merged.method());
   e.seed = exp.UInt("seed", 0, std::numeric_limits<std::uint64_t>::max());
   e.budget = exp.UInt("budget", 1, kMaxBudget);
+  const std::string world = exp.OneOf("world", WorldNames());
   e.checkpoint = SubstituteEnv(exp.String("checkpoint", Presence::kOptional), env_name);
-  e.env = ResolveEnv(top, merged, kind);
+  // another world's policies live in checkpoints/<world>/, unless a file or flag names one
+  const bool checkpoint_given =
+      flags.has_checkpoint() || (user != nullptr && user->message.has_checkpoint());
+  if (world != "default" && !checkpoint_given) e.checkpoint = ShippedCheckpoint(kind, world);
+  e.env = ResolveEnv(top, merged, kind, world);
   e.transport = internal::ResolveTransport(exp.Child("transport"), base_dir);
   e.max_batch = static_cast<int>(exp.Int("max_batch", {1, kMaxBatch}));
   e.checkpoint_episodes = static_cast<int>(exp.Int("checkpoint_episodes", {0, 1000000}));
@@ -207,6 +215,8 @@ Experiment LoadExperimentText(std::string_view text, std::string_view source,
 std::string ExperimentToText(const Experiment& experiment) {
   schema::ExperimentConfig c;
   c.set_env(std::string(sim::EnvName(experiment.env.kind)));
+  // printed only when not the default world
+  if (experiment.env.world != "default") c.set_world(experiment.env.world);
   c.set_level(experiment.level);
   c.set_stress(experiment.stress.name);
   c.set_seed(experiment.seed);

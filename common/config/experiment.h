@@ -41,10 +41,11 @@ struct Experiment {
 };
 
 /// What command-line flags set; each given value wins over the config files. Errors in these
-/// values name the flag: --env, --level, --stress, --method, --ablation, --seed, --budget,
+/// values name the flag: --env, --world, --level, --stress, --method, --ablation, --seed, --budget,
 /// --checkpoint, --max-batch, --checkpoint-episodes.
 struct Overrides {
   std::optional<std::string> env;
+  std::optional<std::string> world;
   std::optional<std::string> level;
   std::optional<std::string> stress;
   std::optional<std::string> method;

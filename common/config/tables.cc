@@ -25,8 +25,22 @@ std::vector<std::string> NamesOf(const Repeated& entries) {
 
 }  // namespace
 
-sim::EnvParams LoadEnvParams(sim::EnvKind kind) {
-  return internal::EnvFromProto(internal::EnvFile(kind).message, kind);
+std::vector<std::string> WorldNames() { return {"default", "paper"}; }
+
+sim::EnvParams LoadEnvParams(sim::EnvKind kind, std::string_view world) {
+  const std::vector<std::string> worlds = WorldNames();
+  if (std::find(worlds.begin(), worlds.end(), world) == worlds.end()) {
+    Unknown("world", world, worlds);
+  }
+  sim::EnvParams env = internal::EnvFromProto(internal::EnvFile(kind, world).message, kind);
+  env.world = std::string(world);
+  return env;
+}
+
+std::string ShippedCheckpoint(sim::EnvKind kind, std::string_view world) {
+  const std::string dir =
+      world == "default" ? "checkpoints/" : "checkpoints/" + std::string(world) + "/";
+  return dir + std::string(sim::EnvName(kind)) + ".pb";
 }
 
 sim::EnvParams LoadEnvParamsFile(const std::filesystem::path& file, sim::EnvKind kind) {

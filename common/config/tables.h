@@ -10,9 +10,18 @@
 
 namespace dcada::config {
 
-/// The shipped world parameters of one environment (configs/envs/<env>.pbtxt, embedded),
-/// validated. Only `common` and the block of `kind` are filled; the other blocks stay zero.
-sim::EnvParams LoadEnvParams(sim::EnvKind kind);
+/// The world presets, in order: "default" (configs/envs/<env>.pbtxt) and "paper"
+/// (configs/envs/paper/<env>.pbtxt, the published worlds; docs/SIMULATOR.md §World presets).
+std::vector<std::string> WorldNames();
+
+/// The shipped world parameters of one environment in a preset (embedded), validated, with
+/// `world` set. Only `common` and the block of `kind` are filled; the other blocks stay zero.
+/// Throws ConfigError for an unknown preset ("unknown world 'x'; allowed: default, paper").
+sim::EnvParams LoadEnvParams(sim::EnvKind kind, std::string_view world = "default");
+
+/// Where a preset's shipped checkpoint of an environment lives: checkpoints/<env>.pb for the
+/// default world, checkpoints/<world>/<env>.pb for another.
+std::string ShippedCheckpoint(sim::EnvKind kind, std::string_view world);
 
 /// The same from a complete environment file on disk (every field required); throws
 /// ConfigError naming the file, line and field on any problem.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/config/checkpoint.h"
+#include "common/config/tables.h"
 
 namespace dcada::policy {
 
@@ -27,7 +28,7 @@ std::string DescribePolicy(const std::optional<std::filesystem::path>& checkpoin
 std::string CheckpointContentHash(const config::Experiment& exp) {
   const std::optional<std::filesystem::path> path = FindCheckpoint(exp.checkpoint);
   if (!path) return "";
-  return config::LoadCheckpoint(*path, exp.env.kind).content_sha256;
+  return config::LoadCheckpoint(*path, exp.env.kind, exp.env.world).content_sha256;
 }
 
 PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
@@ -41,7 +42,7 @@ PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
   std::optional<std::filesystem::path> path;
   if (choice == PolicyChoice::kCheckpoint) {
     path = FindCheckpoint(exp.checkpoint);
-    const std::string shipped = "checkpoints/" + std::string(sim::EnvName(env)) + ".pb";
+    const std::string shipped = config::ShippedCheckpoint(env, exp.env.world);
     if (!path && (checkpoint_named_by_user || exp.checkpoint != shipped)) {
       throw std::runtime_error(exp.checkpoint + ": checkpoint not found (looked in the working " +
                                "directory and under $DCADA_HOME or the source tree)");
@@ -58,7 +59,7 @@ PolicySource ResolvePolicy(const config::Experiment& exp, PolicyChoice choice,
     src.description = DescribePolicy(std::nullopt, exp.seed);
     return src;
   }
-  config::LoadedCheckpoint loaded = config::LoadCheckpoint(*path, env);
+  config::LoadedCheckpoint loaded = config::LoadCheckpoint(*path, env, exp.env.world);
   src.policy = std::make_unique<nn::Policy>(std::move(loaded.policy));
   src.description = DescribePolicy(path, exp.seed);
   src.content_sha256 = loaded.content_sha256;

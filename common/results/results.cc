@@ -200,6 +200,7 @@ std::string ConfigHash(const config::Experiment& experiment, const RunInfo& info
 RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   RunSummary s;
   s.env = std::string(sim::EnvName(exp.env.kind));
+  s.world = exp.env.world;
   s.level = exp.level;
   s.method = std::string(config::MethodName(exp.method.kind));
   s.ablation = exp.method.ablation;
@@ -270,6 +271,7 @@ std::string SummaryJson(const RunSummary& s) {
   Json j;
   j["schema"] = "dcada.run_summary.v1";
   j["env"] = s.env;
+  j["world"] = s.world;
   j["level"] = s.level;
   j["method"] = s.method;
   j["ablation"] = s.ablation;
@@ -353,6 +355,7 @@ std::string MetadataJson(const config::Experiment& exp, const RunInfo& info) {
   j["git_revision"] = core::GitRevision();
   j["command_line"] = info.command_line;
   j["policy"] = info.policy_source;
+  j["world"] = exp.env.world;
   j["config_hash"] = ConfigHash(exp, info);
   j["config"] = config::ExperimentToText(exp);
   return j.dump(2).append("\n");

@@ -35,6 +35,7 @@ struct RunInfo {
 /// The numbers of summary.json (see docs/METHODS.md for each field).
 struct RunSummary {
   std::string env, level, method, ablation, stress;
+  std::string world = "default";  ///< the world preset (docs/SIMULATOR.md §World presets)
   std::uint64_t seed = 0;
   std::uint64_t budget = 0;
   std::uint64_t steps_used = 0;

@@ -12,28 +12,41 @@ class MappingTask final : public Task {
  public:
   MappingTask(const CommonParams& common, const MappingParams& p)
       : common_(common), p_(p), n_(static_cast<int>(std::lround(p.world_size / p.cell_size))) {
-    // cells whose centre lies inside an obstacle cannot be explored and are not counted
-    explorable_.assign(static_cast<std::size_t>(n_ * n_), 1);
-    for (int cy = 0; cy < n_; ++cy) {
-      for (int cx = 0; cx < n_; ++cx) {
-        if (internal::OverlapsAny(CellCentre(cx, cy), 0.0, p_.obstacles, 0.0)) {
-          explorable_[static_cast<std::size_t>(cy * n_ + cx)] = 0;
-        }
-      }
-    }
-    num_explorable_ = static_cast<int>(std::count(explorable_.begin(), explorable_.end(), 1));
+    explorable_ = Explorable(p_.obstacles);
   }
 
   void Reset(core::Rng& layout, WorldState* s) const override {
+    // the fixed pillars, then the episode's random obstacles and points of interest
     s->obstacles = p_.obstacles;
+    const double lo = p_.random_area_margin;
+    const double hi = p_.world_size - p_.random_area_margin;
+    for (int k = 0; k < p_.num_random_obstacles; ++k) {
+      const Vec2 c{layout.Uniform(lo, hi), layout.Uniform(lo, hi)};
+      const double r = layout.Uniform(p_.random_obstacle_min_radius, p_.random_obstacle_max_radius);
+      s->obstacles.push_back({c.x, c.y, r});
+    }
     s->targets.clear();
-    const Vec2 centre{p_.world_size / 2.0, p_.world_size / 2.0};
-    internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
+    for (int k = 0; k < p_.num_points_of_interest; ++k) {
+      Target t;
+      t.kind = TargetKind::kPointOfInterest;
+      t.radius = p_.poi_radius;
+      t.pos = {layout.Uniform(lo, hi), layout.Uniform(lo, hi)};
+      s->targets.push_back(t);
+    }
+    if (p_.spawn == Spawn::kCentre) {
+      const Vec2 centre{p_.world_size / 2.0, p_.world_size / 2.0};
+      internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
+    } else {
+      internal::SpawnQuadrants(layout, p_.world_size, p_.spawn_jitter, common_.robot_radius, s);
+    }
     // unexplorable cells are pre-marked so that they never count as newly explored
-    s->grid.assign(explorable_.size(), 0);
-    for (std::size_t k = 0; k < explorable_.size(); ++k) s->grid[k] = explorable_[k] == 0 ? 1 : 0;
+    const std::vector<std::uint8_t> episode_mask =
+        p_.num_random_obstacles > 0 ? Explorable(s->obstacles) : std::vector<std::uint8_t>();
+    const std::vector<std::uint8_t>& mask = episode_mask.empty() ? explorable_ : episode_mask;
+    s->grid.assign(mask.size(), 0);
+    for (std::size_t k = 0; k < mask.size(); ++k) s->grid[k] = mask[k] == 0 ? 1 : 0;
     s->grid_explored = 0;
-    s->grid_explorable = num_explorable_;
+    s->grid_explorable = static_cast<int>(std::count(mask.begin(), mask.end(), 1));
     Explore(s);
   }
 
@@ -50,7 +63,7 @@ class MappingTask final : public Task {
 
   void Extra(const WorldState& s, int /*robot*/, float* out) const override {
     out[0] = static_cast<float>(s.counters.coverage);
-    out[1] = internal::TimeRemaining(s, common_.horizon);
+    out[1] = internal::TimeFeature(s, common_);
   }
 
   double Progress(const WorldState& s) const override { return s.counters.coverage; }
@@ -62,7 +75,7 @@ class MappingTask final : public Task {
             {"rejected_moves", s.counters.rejected_moves}};
   }
 
-  bool RgbSeesTeammates() const override { return true; }
+  bool RgbSeesTeammates() const override { return p_.rgb_sees_teammates; }
   double world_size() const override { return p_.world_size; }
 
  private:
@@ -70,16 +83,35 @@ class MappingTask final : public Task {
     return {(cx + 0.5) * p_.cell_size, (cy + 0.5) * p_.cell_size};
   }
 
+  // 1 for the cells that count towards coverage: all of them, or those whose centre lies
+  // outside every obstacle
+  std::vector<std::uint8_t> Explorable(const std::vector<Circle>& obstacles) const {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(n_ * n_), 1);
+    if (p_.coverage_counts_obstacle_cells) return mask;
+    for (int cy = 0; cy < n_; ++cy) {
+      for (int cx = 0; cx < n_; ++cx) {
+        if (internal::OverlapsAny(CellCentre(cx, cy), 0.0, obstacles, 0.0)) {
+          mask[static_cast<std::size_t>(cy * n_ + cx)] = 0;
+        }
+      }
+    }
+    return mask;
+  }
+
   void Explore(WorldState* s) const {
     const double r2 = p_.sensing_radius * p_.sensing_radius;
-    const int reach = static_cast<int>(std::ceil(p_.sensing_radius / p_.cell_size));
+    const int reach = p_.explore_block
+                          ? static_cast<int>(std::lround(p_.sensing_radius / p_.cell_size))
+                          : static_cast<int>(std::ceil(p_.sensing_radius / p_.cell_size));
     for (const auto& robot : s->robots) {
-      const int rx = static_cast<int>(robot.pos.x / p_.cell_size);
-      const int ry = static_cast<int>(robot.pos.y / p_.cell_size);
+      // the robot's own cell (a robot on the upper bound is in the last cell)
+      const int rx = std::min(n_ - 1, static_cast<int>(robot.pos.x / p_.cell_size));
+      const int ry = std::min(n_ - 1, static_cast<int>(robot.pos.y / p_.cell_size));
       for (int cy = std::max(0, ry - reach); cy <= std::min(n_ - 1, ry + reach); ++cy) {
         for (int cx = std::max(0, rx - reach); cx <= std::min(n_ - 1, rx + reach); ++cx) {
           auto& cell = s->grid[static_cast<std::size_t>(cy * n_ + cx)];
-          if (cell == 0 && (CellCentre(cx, cy) - robot.pos).SquaredNorm() <= r2) {
+          if (cell == 0 &&
+              (p_.explore_block || (CellCentre(cx, cy) - robot.pos).SquaredNorm() <= r2)) {
             cell = 1;
             ++s->grid_explored;
           }
@@ -92,8 +124,7 @@ class MappingTask final : public Task {
   CommonParams common_;
   MappingParams p_;
   int n_;
-  std::vector<std::uint8_t> explorable_;
-  int num_explorable_ = 0;
+  std::vector<std::uint8_t> explorable_;  ///< the mask of the fixed obstacles
 };
 
 }  // namespace

@@ -54,6 +54,15 @@ struct StressParams {
   bool operator==(const StressParams&) const = default;
 };
 
+/// How an action becomes a velocity: in the robot's own frame (x forward, y left, rotated by its
+/// heading) or in the world frame.
+enum class ActionFrame { kRobot, kWorld };
+/// What the observation's vel segment reports: the velocity actually applied (0 after a
+/// rejected move, shortened by the bounds) or the commanded one.
+enum class ObservedVelocity { kApplied, kCommanded };
+/// The time feature of `extra`: (T - t) / T or t / T.
+enum class TimeFeature { kRemaining, kElapsed };
+
 /// Parameters common to the three worlds. The shipped values live in configs/envs/*.pbtxt
 /// (embedded in every binary); the zeros here are placeholders, not defaults.
 struct CommonParams {
@@ -67,7 +76,22 @@ struct CommonParams {
   double depth_noise_std = 0;      ///< per-ray Gaussian noise on normalised depth
   double rgb_noise_std = 0;        ///< noise on RGB proximity features of visible targets
   bool lidar_sees_robots = false;  ///< other robots are circles of robot_radius for LiDAR/depth
+  ActionFrame action_frame = ActionFrame::kRobot;
+  double heading_min_speed = 0;  ///< the heading follows the velocity when its norm exceeds this
+  double move_radius = 0;  ///< disk of a move's obstacle and bounds checks (0: the centre point)
+  ObservedVelocity observed_velocity = ObservedVelocity::kApplied;
+  double lidar_target_radius = 0;  ///< LiDAR sees pending task targets as circles (0: it does not)
+  TimeFeature time_feature = TimeFeature::kRemaining;
   bool operator==(const CommonParams&) const = default;
+};
+
+/// Where the team starts: a 2x2 formation at the centre, or robot i near the centre of quadrant
+/// i (W/4, H/4), (3W/4, H/4), (W/4, 3H/4), (3W/4, 3H/4).
+enum class Spawn { kCentre, kQuadrant };
+/// The warehouse's `extra` features after the carrying flag.
+enum class WarehouseExtra {
+  kGoalSummary,  ///< vector to the current target in the robot's frame, delivery ratio, time
+  kZoneVectors,  ///< world-frame vector to each of the two drop-off zones over the world size
 };
 
 struct WarehouseParams {
@@ -82,6 +106,11 @@ struct WarehouseParams {
   /// packages farther than this from a robot are absent from its goal summary (it must find
   /// them with its sensors); the drop-off zone is always given while carrying
   double goal_summary_radius = 0;
+  WarehouseExtra extra = WarehouseExtra::kGoalSummary;
+  double package_area_margin = 0;     ///< packages are drawn in [margin, size - margin]^2
+  double package_clearance = 0;       ///< gap between a package's disk and a shelf's
+  bool packages_avoid_zones = true;   ///< no package in (or near) a drop-off zone
+  bool packages_avoid_robots = true;  ///< no package within 2 pickup radii of a robot's start
   bool operator==(const WarehouseParams&) const = default;
 };
 
@@ -93,12 +122,18 @@ struct SearchRescueParams {
   int num_victims = 0;
   double detection_radius = 0;
   double rescue_radius = 0;
-  double health_decay = 0;   ///< health lost per step, from 1.0, floored at 0
-  double coverage_cell = 0;  ///< coarse-grid cell size for the coverage term
-  double spawn_spacing = 0;  ///< robots start in a 2x2 formation at the centre
+  double health_initial = 0;  ///< a victim's health at the start (its RGB class is the ratio)
+  double health_decay = 0;    ///< health lost per step, floored at 0
+  double coverage_cell = 0;   ///< coarse-grid cell size for the coverage term
+  double spawn_spacing = 0;   ///< robots start in a 2x2 formation at the centre
   double spawn_jitter = 0;
-  double clear_radius = 0;  ///< no debris within this distance of the spawn centre
+  double clear_radius = 0;  ///< no debris within this distance of the centre (0: no such rule)
   int success_rescued = 0;
+  Spawn spawn = Spawn::kCentre;
+  double debris_area_margin = 0;  ///< debris centres in [margin, size - margin]^2 (0: the radius)
+  bool debris_disjoint = true;    ///< debris circles keep 0.2 apart
+  double victim_area_margin = 0;  ///< victims are drawn in [margin, size - margin]^2
+  double victim_clearance = 0;    ///< gap between a victim's disk and a debris circle
   bool operator==(const SearchRescueParams&) const = default;
 };
 
@@ -110,12 +145,27 @@ struct MappingParams {
   double spawn_spacing = 0;       ///< robots start in a 2x2 formation at the centre
   double spawn_jitter = 0;
   double success_coverage = 0;
+  Spawn spawn = Spawn::kCentre;
+  /// explored area per step: the cells whose centre is within sensing_radius (disk), or the
+  /// square block of cells sensing_radius / cell_size cells each side of the robot's own cell
+  bool explore_block = false;
+  bool coverage_counts_obstacle_cells = false;  ///< coverage over all cells, obstacles included
+  int num_random_obstacles = 0;                 ///< drawn per episode, beside the fixed ones
+  double random_obstacle_min_radius = 0;
+  double random_obstacle_max_radius = 0;
+  int num_points_of_interest = 0;  ///< targets for the cameras and LiDAR, drawn per episode
+  double poi_radius = 0;
+  double random_area_margin = 0;   ///< random obstacles and points in [margin, size - margin]^2
+  bool rgb_sees_teammates = true;  ///< teammates are RGB targets (beside the points)
   bool operator==(const MappingParams&) const = default;
 };
 
 /// Everything that defines one world; immutable once a World is built from it.
 struct EnvParams {
   EnvKind kind = EnvKind::kMapping;
+  /// the preset the parameters come from (configs/envs/: "default", "paper"); checkpoints
+  /// record it
+  std::string world = "default";
   CommonParams common;
   WarehouseParams warehouse;         ///< used when kind == kWarehouse
   SearchRescueParams search_rescue;  ///< used when kind == kSearchRescue

@@ -15,28 +15,38 @@ class SearchRescueTask final : public Task {
         coarse_n_(static_cast<int>(std::ceil(p.world_size / p.coverage_cell))) {}
 
   void Reset(core::Rng& layout, WorldState* s) const override {
-    // robots enter together: a 2x2 formation at the centre with a small perturbation
+    // robots enter together (a 2x2 formation at the centre with a small perturbation), or one
+    // per quadrant once the debris is placed
     const Vec2 centre{p_.world_size / 2.0, p_.world_size / 2.0};
-    internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
-    // randomly placed debris, keeping the entry area clear and debris disjoint
+    const bool at_centre = p_.spawn == Spawn::kCentre;
+    if (at_centre) internal::SpawnFormation(layout, centre, p_.spawn_spacing, p_.spawn_jitter, s);
+    // randomly placed debris, keeping the entry area clear and debris disjoint (where asked)
     s->obstacles.clear();
     for (int k = 0; k < p_.num_debris; ++k) {
       const double r = layout.Uniform(p_.debris_min_radius, p_.debris_max_radius);
-      const Vec2 c = internal::SamplePoint(layout, r, p_.world_size - r, [&](Vec2 pt) {
-        return Distance(pt, centre) > p_.clear_radius + r &&
-               !internal::OverlapsAny(pt, r, s->obstacles, 0.2);
+      const double lo = p_.debris_area_margin > 0.0 ? p_.debris_area_margin : r;
+      const Vec2 c = internal::SamplePoint(layout, lo, p_.world_size - lo, [&](Vec2 pt) {
+        return (p_.clear_radius <= 0.0 || Distance(pt, centre) > p_.clear_radius + r) &&
+               (!p_.debris_disjoint || !internal::OverlapsAny(pt, r, s->obstacles, 0.2));
       });
       s->obstacles.push_back({c.x, c.y, r});
     }
-    // victims at random collision-free locations outside the initial detection range
+    if (!at_centre) {
+      internal::SpawnQuadrants(layout, p_.world_size, p_.spawn_jitter, common_.robot_radius, s);
+    }
+    // victims at random collision-free locations (outside the initial detection range of a
+    // team that starts at the centre)
     s->targets.clear();
+    const double m = p_.victim_area_margin;
     for (int k = 0; k < p_.num_victims; ++k) {
       Target t;
       t.kind = TargetKind::kVictim;
       t.radius = 0.2;
-      t.pos = internal::SamplePoint(layout, 1.0, p_.world_size - 1.0, [&](Vec2 pt) {
-        return Distance(pt, centre) > p_.detection_radius + p_.spawn_spacing + 1.0 &&
-               !internal::OverlapsAny(pt, t.radius, s->obstacles, 0.5);
+      t.health = p_.health_initial;
+      t.pos = internal::SamplePoint(layout, m, p_.world_size - m, [&](Vec2 pt) {
+        return (!at_centre ||
+                Distance(pt, centre) > p_.detection_radius + p_.spawn_spacing + 1.0) &&
+               !internal::OverlapsAny(pt, t.radius, s->obstacles, p_.victim_clearance);
       });
       s->targets.push_back(t);
     }
@@ -74,7 +84,7 @@ class SearchRescueTask final : public Task {
   void Extra(const WorldState& s, int /*robot*/, float* out) const override {
     out[0] = static_cast<float>(s.counters.found) / static_cast<float>(p_.num_victims);
     out[1] = static_cast<float>(Progress(s));
-    out[2] = internal::TimeRemaining(s, common_.horizon);
+    out[2] = internal::TimeFeature(s, common_);
   }
 
   double Progress(const WorldState& s) const override {

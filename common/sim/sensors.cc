@@ -38,6 +38,9 @@ double CastRay(const Scene& scene, Vec2 origin, Vec2 dir, double max_dist) {
     const Circle& c = scene.robots[static_cast<std::size_t>(k)];
     d = RayCircle(origin, dir, {c.x, c.y}, c.r, d);
   }
+  if (scene.targets != nullptr) {
+    for (const Circle& c : *scene.targets) d = RayCircle(origin, dir, {c.x, c.y}, c.r, d);
+  }
   return d;
 }
 

@@ -26,9 +26,12 @@ struct Scene {
   /// other robots as circles (empty when they are invisible to range sensors)
   std::array<Circle, kNumRobots - 1> robots{};
   int num_robots = 0;
+  /// task targets as circles (LiDAR only, when the world says so), or nullptr
+  const std::vector<Circle>* targets = nullptr;
 };
 
-/// Distance from `origin` along `dir` to the first obstacle, robot or wall, capped at max_dist.
+/// Distance from `origin` along `dir` to the first obstacle, robot, target or wall, capped at
+/// max_dist.
 double CastRay(const Scene& scene, Vec2 origin, Vec2 dir, double max_dist);
 
 /// Linear resampling of `native` rays spread over 360 degrees to kLidarOut rays (circular).

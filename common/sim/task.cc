@@ -24,6 +24,22 @@ void SpawnFormation(core::Rng& rng, Vec2 centre, double spacing, double jitter, 
     robot.heading = rng.Uniform(-std::numbers::pi, std::numbers::pi);
   }
 }
+
+void SpawnQuadrants(core::Rng& rng, double world_size, double jitter, double robot_radius,
+                    WorldState* s) {
+  const double q = world_size / 4.0;
+  const std::array<Vec2, kNumRobots> centres = {Vec2{q, q}, Vec2{3 * q, q}, Vec2{q, 3 * q},
+                                                Vec2{3 * q, 3 * q}};
+  for (std::size_t i = 0; i < kNumRobots; ++i) {
+    const Vec2 c = centres[i];
+    auto& robot = s->robots[i];
+    robot.pos =
+        SamplePoint(rng, -jitter, jitter,
+                    [&](Vec2 d) { return !OverlapsAny(c + d, robot_radius, s->obstacles, 0.05); }) +
+        c;
+    robot.heading = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+  }
+}
 }  // namespace internal
 
 }  // namespace dcada::sim

@@ -55,9 +55,14 @@ Vec2 SamplePoint(core::Rng& rng, double lo, double hi, Ok ok, int tries = 1000) 
 /// a 2x2 formation of the team around `centre` (spacing apart), each robot perturbed
 /// uniformly by up to `jitter` per axis and given a random heading
 void SpawnFormation(core::Rng& rng, Vec2 centre, double spacing, double jitter, WorldState* s);
-/// time remaining in [0, 1]
-inline float TimeRemaining(const WorldState& s, int horizon) {
-  return static_cast<float>(horizon - s.t) / static_cast<float>(horizon);
+/// robot i near the centre of quadrant i, offset uniformly by up to `jitter` per axis, clear of
+/// the obstacles (0.05 between disks), with a random heading
+void SpawnQuadrants(core::Rng& rng, double world_size, double jitter, double robot_radius,
+                    WorldState* s);
+/// the time feature of `extra` in [0, 1]: time remaining (T - t) / T or elapsed t / T
+inline float TimeFeature(const WorldState& s, const CommonParams& common) {
+  const int t = common.time_feature == TimeFeature::kRemaining ? common.horizon - s.t : s.t;
+  return static_cast<float>(t) / static_cast<float>(common.horizon);
 }
 }  // namespace internal
 

@@ -19,32 +19,26 @@ class WarehouseTask final : public Task {
   void Reset(core::Rng& layout, WorldState* s) const override {
     s->obstacles = p_.shelves;
     // one robot per quadrant with a bounded random perturbation
-    const double q = p_.world_size / 4.0;
-    const std::array<Vec2, kNumRobots> centres = {Vec2{q, q}, Vec2{3 * q, q}, Vec2{q, 3 * q},
-                                                  Vec2{3 * q, 3 * q}};
-    for (int i = 0; i < kNumRobots; ++i) {
-      const Vec2 c = centres[static_cast<std::size_t>(i)];
-      const double j = p_.spawn_jitter;
-      auto& robot = s->robots[static_cast<std::size_t>(i)];
-      robot.pos = internal::SamplePoint(layout, -j, j,
-                                        [&](Vec2 d) {
-                                          return !internal::OverlapsAny(c + d, common_.robot_radius,
-                                                                        s->obstacles, 0.05);
-                                        }) +
-                  c;
-      robot.heading = layout.Uniform(-std::numbers::pi, std::numbers::pi);
-    }
+    internal::SpawnQuadrants(layout, p_.world_size, p_.spawn_jitter, common_.robot_radius, s);
     // packages at random free-space locations, away from shelves, zones and robots
     s->targets.clear();
     for (int k = 0; k < p_.num_packages; ++k) {
       Target t;
       t.kind = TargetKind::kPackage;
       t.radius = p_.package_radius;
-      t.pos = internal::SamplePoint(layout, 1.0, p_.world_size - 1.0, [&](Vec2 pt) {
-        if (internal::OverlapsAny(pt, p_.package_radius, s->obstacles, 0.5)) return false;
-        if (internal::OverlapsAny(pt, p_.package_radius, p_.dropoff_zones, 0.5)) return false;
-        for (const auto& r : s->robots) {
-          if (Distance(r.pos, pt) < 2.0 * p_.pickup_radius) return false;
+      const double m = p_.package_area_margin;
+      t.pos = internal::SamplePoint(layout, m, p_.world_size - m, [&](Vec2 pt) {
+        if (internal::OverlapsAny(pt, p_.package_radius, s->obstacles, p_.package_clearance)) {
+          return false;
+        }
+        if (p_.packages_avoid_zones &&
+            internal::OverlapsAny(pt, p_.package_radius, p_.dropoff_zones, 0.5)) {
+          return false;
+        }
+        if (p_.packages_avoid_robots) {
+          for (const auto& r : s->robots) {
+            if (Distance(r.pos, pt) < 2.0 * p_.pickup_radius) return false;
+          }
         }
         return true;
       });
@@ -94,10 +88,20 @@ class WarehouseTask final : public Task {
   }
 
   void Extra(const WorldState& s, int i, float* out) const override {
+    const auto& robot = s.robots[static_cast<std::size_t>(i)];
+    out[0] = robot.carrying >= 0 ? 1.0F : 0.0F;
+    if (p_.extra == WarehouseExtra::kZoneVectors) {
+      // the world-frame vector to each drop-off zone over the world size
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Circle& z = p_.dropoff_zones[k];
+        out[1 + 2 * k] = static_cast<float>((z.x - robot.pos.x) / p_.world_size);
+        out[2 + 2 * k] = static_cast<float>((z.y - robot.pos.y) / p_.world_size);
+      }
+      return;
+    }
     // goal summary: the robot's current target (the nearest pending package, or the nearest
     // drop-off zone while carrying) relative to the robot, in the robot's frame (as its
     // commands), over the world size; 0 when no package is left
-    const auto& robot = s.robots[static_cast<std::size_t>(i)];
     Vec2 goal{0.0, 0.0};
     if (const std::optional<Vec2> target = SummaryTarget(s, robot)) {
       const Vec2 rel = (*target - robot.pos) * (1.0 / p_.world_size);
@@ -105,11 +109,10 @@ class WarehouseTask final : public Task {
       const double sn = std::sin(robot.heading);
       goal = {c * rel.x + sn * rel.y, -sn * rel.x + c * rel.y};
     }
-    out[0] = robot.carrying >= 0 ? 1.0F : 0.0F;
     out[1] = static_cast<float>(goal.x);
     out[2] = static_cast<float>(goal.y);
     out[3] = static_cast<float>(std::min(1.0, s.counters.delivered / double(p_.success_delivered)));
-    out[4] = internal::TimeRemaining(s, common_.horizon);
+    out[4] = internal::TimeFeature(s, common_);
   }
 
   double Progress(const WorldState& s) const override {

@@ -86,22 +86,29 @@ void World::Move(const JointAction& actions, WorldState* s) const {
     auto& robot = s->robots[i];
     const double ax = std::clamp(static_cast<double>(actions[i][0]), -1.0, 1.0);
     const double ay = std::clamp(static_cast<double>(actions[i][1]), -1.0, 1.0);
-    // the command is a velocity in the robot's own frame (x forward, y left), like the sensors;
-    // the robot then faces the direction it moves in (it turns even when the move is rejected)
-    const double ch = std::cos(robot.heading);
-    const double sh = std::sin(robot.heading);
-    const Vec2 v{(ch * ax - sh * ay) * c.max_speed, (sh * ax + ch * ay) * c.max_speed};
-    if (v.SquaredNorm() > 1e-12) robot.heading = std::atan2(v.y, v.x);
+    Vec2 v{ax * c.max_speed, ay * c.max_speed};
+    if (c.action_frame == ActionFrame::kRobot) {
+      // a velocity in the robot's own frame (x forward, y left), like the sensors
+      const double ch = std::cos(robot.heading);
+      const double sh = std::sin(robot.heading);
+      v = {(ch * ax - sh * ay) * c.max_speed, (sh * ax + ch * ay) * c.max_speed};
+    }
+    // the robot faces the direction it moves in (it turns even when the move is rejected)
+    if (v.SquaredNorm() > c.heading_min_speed * c.heading_min_speed) {
+      robot.heading = std::atan2(v.y, v.x);
+    }
     // positions are clipped to the world; a move into an obstacle is rejected
+    const double r = c.move_radius;
     Vec2 next = robot.pos + v * c.dt;
-    next.x = std::clamp(next.x, c.robot_radius, size - c.robot_radius);
-    next.y = std::clamp(next.y, c.robot_radius, size - c.robot_radius);
-    if (internal::OverlapsAny(next, c.robot_radius, s->obstacles, 0.0)) {
-      robot.vel = {0.0, 0.0};
+    next.x = std::clamp(next.x, r, size - r);
+    next.y = std::clamp(next.y, r, size - r);
+    const bool commanded = c.observed_velocity == ObservedVelocity::kCommanded;
+    if (internal::OverlapsAny(next, r, s->obstacles, 0.0)) {
+      robot.vel = commanded ? v : Vec2{0.0, 0.0};
       ++s->counters.rejected_moves;
       continue;
     }
-    robot.vel = (next - robot.pos) * (1.0 / c.dt);
+    robot.vel = commanded ? v : (next - robot.pos) * (1.0 / c.dt);
     robot.pos = next;
   }
 }
@@ -145,16 +152,30 @@ void World::SenseClean(WorldState* s, int robot, float* out) const {
       scene.robots[static_cast<std::size_t>(scene.num_robots++)] = {p.x, p.y, c.robot_radius};
     }
   }
-  SenseLidar(g, scene, self, c.lidar_noise_std, rng, &s->scratch_rays,
+  // LiDAR may also see the pending task targets (depth does not)
+  Scene lidar_scene = scene;
+  if (c.lidar_target_radius > 0.0) {
+    auto& circles = s->scratch_lidar_targets;
+    circles.clear();
+    for (const Target& t : s->targets) {
+      if (t.active && t.kind != TargetKind::kDropoff) {
+        circles.push_back({t.pos.x, t.pos.y, c.lidar_target_radius});
+      }
+    }
+    lidar_scene.targets = &circles;
+  }
+  SenseLidar(g, lidar_scene, self, c.lidar_noise_std, rng, &s->scratch_rays,
              out + layout_.lidar_offset());
   // camera targets: pending task targets, or teammates where the task has none
   auto& visual = s->scratch_visual;
   visual.clear();
+  const double health_scale =
+      params_.kind == EnvKind::kSearchRescue ? params_.search_rescue.health_initial : 1.0;
   for (const Target& t : s->targets) {
     if (!t.active) continue;
-    const float cls = t.kind == TargetKind::kPackage   ? 1.0F
-                      : t.kind == TargetKind::kDropoff ? 0.5F
-                                                       : static_cast<float>(t.health);
+    const float cls = t.kind == TargetKind::kDropoff  ? 0.5F
+                      : t.kind == TargetKind::kVictim ? static_cast<float>(t.health / health_scale)
+                                                      : 1.0F;
     visual.push_back({t.pos, t.radius, cls});
   }
   if (task_->RgbSeesTeammates()) {

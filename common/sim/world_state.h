@@ -21,7 +21,7 @@ struct RobotState {
   int carrying = -1;     ///< warehouse: index of the carried package, -1 when empty
 };
 
-enum class TargetKind { kPackage, kDropoff, kVictim };
+enum class TargetKind { kPackage, kDropoff, kVictim, kPointOfInterest };
 
 struct Target {
   TargetKind kind = TargetKind::kPackage;
@@ -29,7 +29,7 @@ struct Target {
   double radius = 0.0;
   bool active = true;   ///< visible and pending (not picked up / not rescued)
   bool found = false;   ///< search and rescue: a robot came within the detection radius
-  double health = 1.0;  ///< search and rescue: decays each step
+  double health = 1.0;  ///< search and rescue: decays each step (from health_initial)
 };
 
 /// Event counters of an episode; each environment uses its own subset.
@@ -81,6 +81,7 @@ struct WorldState {
   std::vector<float> scratch_clean;
   std::vector<float> scratch_rays;
   std::vector<VisualTarget> scratch_visual;
+  std::vector<Circle> scratch_lidar_targets;
 };
 
 /// What one joint step returns.

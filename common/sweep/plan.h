@@ -40,6 +40,7 @@ struct Plan {
   std::string description;
   std::optional<std::uint64_t> budget;          ///< joint steps per run; default the experiment's
   std::optional<std::filesystem::path> config;  ///< ExperimentConfig for every run, resolved
+  std::optional<std::string> world;  ///< world preset of every run; default the experiment's
   std::vector<Product> products;
   std::string source;  ///< where the plan was read from (file name)
   std::string text;    ///< the plan file as written, for sweep.json

@@ -127,6 +127,7 @@ Plan LoadPlanText(std::string_view text, std::string_view source,
   plan.name = check.String("name", Presence::kOptional);
   plan.description = check.String("description", Presence::kOptional);
   if (check.Has("budget")) plan.budget = check.UInt("budget", 1, kMaxBudget);
+  if (check.Has("world")) plan.world = check.OneOf("world", config::WorldNames());
   if (check.Has("config")) {
     const std::string config = check.String("config");
     if (config.empty()) check.Fail("config", "must not be empty");

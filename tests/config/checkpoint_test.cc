@@ -112,6 +112,35 @@ TEST(ConfigCheckpoint, WrongEnvironmentNamesBothLayouts) {
                 "; obs_dim 73) but 'mapping' expects layout " + mapping + "; obs_dim 70");
 }
 
+TEST(ConfigCheckpoint, TheWorldPresetIsRecordedAndChecked) {
+  const test::TempDir dir;
+  const fs::path paper = dir.path() / "paper.pb";
+  const fs::path plain = dir.path() / "default.pb";
+  const nn::Policy policy = RandomPolicy(EnvKind::kMapping, 3);
+  CheckpointMeta meta = SampleMeta(EnvKind::kMapping);
+  SaveCheckpoint(plain, policy, meta);
+  meta.world = "paper";
+  SaveCheckpoint(paper, policy, meta);
+  EXPECT_EQ(ReadCheckpointMeta(paper).world, "paper");
+  EXPECT_EQ(ReadCheckpointMeta(plain).world, "default");
+  // the preset is covered by the content hash
+  EXPECT_NE(LoadCheckpoint(paper, EnvKind::kMapping, "paper").content_sha256,
+            LoadCheckpoint(plain, EnvKind::kMapping).content_sha256);
+  const std::string layout = sim::ObsLayout::For(EnvKind::kMapping).Describe();
+  EXPECT_EQ(CheckpointErrorOf(paper, EnvKind::kMapping),
+            paper.string() + ": checkpoint was trained in world preset 'paper' (environment " +
+                "'mapping', layout " + layout + ") but this run uses world 'default' " +
+                "(environment 'mapping', layout " + layout +
+                "); give --world paper or that world's checkpoint");
+  try {
+    LoadCheckpoint(plain, EnvKind::kMapping, "paper");
+    ADD_FAILURE() << "a default-world checkpoint loaded into the paper world";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained in world preset 'default'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ConfigCheckpoint, CorruptFilesAreRefused) {
   const test::TempDir dir;
   const fs::path garbage = dir.Write("garbage.pb", "this is not a checkpoint");

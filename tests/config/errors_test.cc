@@ -108,13 +108,16 @@ TEST_F(ConfigErrors, MissingEnvFieldIsNamed) {
                                "  horizon: 500 dt: 0.1 max_speed: 1 robot_radius: 0.25\n"
                                "  collision_radius: 0.5 depth_range: 8 lidar_noise_std: 0\n"
                                "  depth_noise_std: 0 rgb_noise_std: 0 lidar_sees_robots: true\n"
+                               "  action_frame: 'robot' heading_min_speed: 0 move_radius: 0\n"
+                               "  observed_velocity: 'applied' lidar_target_radius: 0\n"
+                               "  time_feature: 'remaining'\n"
                                "}\n"
                                "mapping {\n"
                                "  world_size: 20\n"
                                "  sensing_radius: 2\n"
                                "}\n");
   EXPECT_EQ(ConfigErrorOf([&] { LoadEnvParamsFile(file, sim::EnvKind::kMapping); }),
-            file.string() + ":6:1: field 'mapping.cell_size': required field is missing");
+            file.string() + ":9:1: field 'mapping.cell_size': required field is missing");
   const auto no_common = dir_.Write("empty.pbtxt", "# nothing\n");
   EXPECT_EQ(ConfigErrorOf([&] { LoadEnvParamsFile(no_common, sim::EnvKind::kMapping); }),
             no_common.string() + ": field 'common.horizon': required field is missing");

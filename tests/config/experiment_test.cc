@@ -175,6 +175,30 @@ TEST(ConfigExperiment, ExampleFileShowsEveryOverride) {
   EXPECT_EQ(e.seed, 3U);
 }
 
+TEST(ConfigExperiment, WorldPresetChoosesTheParametersAndTheCheckpoint) {
+  Overrides paper;
+  paper.world = "paper";
+  const Experiment e = LoadExperiment(std::nullopt, paper);
+  EXPECT_EQ(e.env, LoadEnvParams(EnvKind::kMapping, "paper"));
+  EXPECT_EQ(e.env.world, "paper");
+  EXPECT_EQ(e.checkpoint, "checkpoints/paper/mapping.pb");
+  EXPECT_NE(ExperimentToText(e).find("world: \"paper\""), std::string::npos);
+  EXPECT_EQ(ExperimentToText(LoadExperiment(std::nullopt)).find("world:"), std::string::npos);
+  // a checkpoint named by a file or a flag is kept; env_params still override field-wise
+  const Experiment named =
+      LoadExperimentText(R"pb(world: "paper"
+                              checkpoint: "my/{env}.pb"
+                              env_params { mapping { num_random_obstacles: 3 } })pb",
+                         "named");
+  EXPECT_EQ(named.checkpoint, "my/mapping.pb");
+  EXPECT_EQ(named.env.mapping.num_random_obstacles, 3);
+  EXPECT_EQ(named.env.mapping.cell_size, 1.0);
+  Overrides bad;
+  bad.world = "published";
+  EXPECT_EQ(test::ConfigErrorOf([&] { LoadExperiment(std::nullopt, bad); }),
+            "--world: unknown value 'published'; allowed: default, paper");
+}
+
 TEST(ConfigExperiment, TextRoundTrip) {
   Overrides flags;
   flags.method = "local_ft";
@@ -186,6 +210,7 @@ TEST(ConfigExperiment, TextRoundTrip) {
       LoadExperiment(std::nullopt, flags),
       LoadExperimentText(*EmbeddedFile("configs/experiments/custom_team.pbtxt"), "custom"),
       LoadExperimentText(R"pb(env_params { common { dt: 0.123456789012345 } })pb", "inline"),
+      LoadExperimentText(R"pb(world: "paper" env: "search_rescue")pb", "paper"),
   };
   for (const Experiment& e : experiments) {
     const std::string text = ExperimentToText(e);

@@ -21,6 +21,9 @@ TEST(ConfigTables, EveryConfigIsEmbedded) {
   const std::vector<std::string_view> expected = {"configs/envs/warehouse.pbtxt",
                                                   "configs/envs/search_rescue.pbtxt",
                                                   "configs/envs/mapping.pbtxt",
+                                                  "configs/envs/paper/warehouse.pbtxt",
+                                                  "configs/envs/paper/search_rescue.pbtxt",
+                                                  "configs/envs/paper/mapping.pbtxt",
                                                   "configs/heterogeneity.pbtxt",
                                                   "configs/stress.pbtxt",
                                                   "configs/methods.pbtxt",
@@ -93,6 +96,12 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   common.depth_noise_std = 0.01;
   common.rgb_noise_std = 0.005;
   common.lidar_sees_robots = true;
+  common.action_frame = sim::ActionFrame::kRobot;
+  common.heading_min_speed = 1e-6;
+  common.move_radius = 0.25;
+  common.observed_velocity = sim::ObservedVelocity::kApplied;
+  common.lidar_target_radius = 0.0;
+  common.time_feature = sim::TimeFeature::kRemaining;
 
   sim::EnvParams warehouse;
   warehouse.kind = EnvKind::kWarehouse;
@@ -108,6 +117,11 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   w.spawn_jitter = 1.5;
   w.success_delivered = 2;
   w.goal_summary_radius = 30.0;
+  w.extra = sim::WarehouseExtra::kGoalSummary;
+  w.package_area_margin = 1.0;
+  w.package_clearance = 0.5;
+  w.packages_avoid_zones = true;
+  w.packages_avoid_robots = true;
   EXPECT_EQ(LoadEnvParams(EnvKind::kWarehouse), warehouse);
 
   sim::EnvParams rescue;
@@ -121,12 +135,18 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   s.num_victims = 6;
   s.detection_radius = 3.0;
   s.rescue_radius = 1.0;
+  s.health_initial = 1.0;
   s.health_decay = 0.001;
   s.coverage_cell = 3.0;
   s.spawn_spacing = 1.5;
   s.spawn_jitter = 0.3;
   s.clear_radius = 3.0;
   s.success_rescued = 2;
+  s.spawn = sim::Spawn::kCentre;
+  s.debris_area_margin = 0.0;
+  s.debris_disjoint = true;
+  s.victim_area_margin = 1.0;
+  s.victim_clearance = 0.5;
   EXPECT_EQ(LoadEnvParams(EnvKind::kSearchRescue), rescue);
 
   sim::EnvParams mapping;
@@ -141,7 +161,56 @@ TEST(ConfigTables, EnvParamsAreTheChosenValues) {
   m.spawn_spacing = 1.5;
   m.spawn_jitter = 0.3;
   m.success_coverage = 0.75;
+  m.spawn = sim::Spawn::kCentre;
+  m.explore_block = false;
+  m.coverage_counts_obstacle_cells = false;
+  m.rgb_sees_teammates = true;
   EXPECT_EQ(LoadEnvParams(EnvKind::kMapping), mapping);
+}
+
+// the paper preset (configs/envs/paper/): the published values of ../shared/PAPER-WORLDS.md
+TEST(ConfigTables, PaperWorldsAreThePublishedValues) {
+  const sim::EnvParams w = LoadEnvParams(EnvKind::kWarehouse, "paper");
+  EXPECT_EQ(w.world, "paper");
+  EXPECT_EQ(w.common.action_frame, sim::ActionFrame::kWorld);
+  EXPECT_EQ(w.common.heading_min_speed, 0.01);
+  EXPECT_EQ(w.common.move_radius, 0.0);
+  EXPECT_EQ(w.common.observed_velocity, sim::ObservedVelocity::kCommanded);
+  EXPECT_EQ(w.common.lidar_target_radius, 0.35);
+  EXPECT_EQ(w.common.time_feature, sim::TimeFeature::kElapsed);
+  const std::vector<sim::Circle> shelves = {{5, 5, 1.0},   {5, 15, 1.0}, {15, 5, 1.0},
+                                            {15, 15, 1.0}, {10, 8, 1.0}, {10, 12, 1.0}};
+  EXPECT_EQ(w.warehouse.shelves, shelves);
+  const std::vector<sim::Circle> zones = {{2, 10, 2.0}, {18, 10, 2.0}};
+  EXPECT_EQ(w.warehouse.dropoff_zones, zones);
+  EXPECT_EQ(w.warehouse.num_packages, 8);
+  EXPECT_EQ(w.warehouse.pickup_radius, 1.0);
+  EXPECT_EQ(w.warehouse.spawn_jitter, 2.0);
+  EXPECT_EQ(w.warehouse.extra, sim::WarehouseExtra::kZoneVectors);
+  // a package's centre at least 2.0 from a shelf's: package radius + clearance + shelf radius
+  EXPECT_DOUBLE_EQ(w.warehouse.package_radius + w.warehouse.package_clearance + 1.0, 2.0);
+
+  const sim::EnvParams s = LoadEnvParams(EnvKind::kSearchRescue, "paper");
+  EXPECT_EQ(s.search_rescue.num_debris, 15);
+  EXPECT_EQ(s.search_rescue.debris_max_radius, 1.5);
+  EXPECT_EQ(s.search_rescue.debris_area_margin, 3.0);
+  EXPECT_FALSE(s.search_rescue.debris_disjoint);
+  EXPECT_EQ(s.search_rescue.health_initial, 100.0);
+  EXPECT_EQ(s.search_rescue.health_decay, 0.1);
+  EXPECT_EQ(s.search_rescue.spawn, sim::Spawn::kQuadrant);
+
+  const sim::EnvParams m = LoadEnvParams(EnvKind::kMapping, "paper");
+  EXPECT_EQ(m.mapping.cell_size, 1.0);
+  EXPECT_EQ(m.mapping.sensing_radius, 3.0);
+  EXPECT_TRUE(m.mapping.explore_block);
+  EXPECT_TRUE(m.mapping.coverage_counts_obstacle_cells);
+  EXPECT_EQ(m.mapping.num_random_obstacles, 10);
+  EXPECT_EQ(m.mapping.num_points_of_interest, 8);
+  EXPECT_TRUE(m.mapping.obstacles.empty());
+  EXPECT_FALSE(m.mapping.rgb_sees_teammates);
+
+  EXPECT_EQ(test::ConfigErrorOf([] { LoadEnvParams(EnvKind::kMapping, "published"); }),
+            "unknown world 'published'; allowed: default, paper");
 }
 
 // one row of docs/SIMULATOR.md §Heterogeneity: LiDAR (range, rays) or none, then RGB, depth, FOV

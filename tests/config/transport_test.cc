@@ -71,7 +71,7 @@ TEST(Transport, ErrorsNameTheFlagOrFieldAndTheReason) {
   Overrides o;
   o.world_qos = "sensor_data";
   EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, o); }),
-            "configs/experiments/default.pbtxt (embedded):20:3: field "
+            "configs/experiments/default.pbtxt (embedded):23:3: field "
             "'transport.action_timeout_ms': must be positive with a best-effort world channel "
             "('sensor_data') unless resend_ms is: a lost observation or action would stall the "
             "step");
@@ -228,7 +228,7 @@ TEST(TransportQos, ErrorsNameTheFileLineFieldAndAllowedValues) {
   Overrides best_effort_topic;
   best_effort_topic.topic_qos = {{"dcada_world_action_r1", "sensor_data"}};
   EXPECT_EQ(ConfigErrorOf([&] { LoadExperiment(std::nullopt, best_effort_topic); }),
-            "configs/experiments/default.pbtxt (embedded):20:3: field "
+            "configs/experiments/default.pbtxt (embedded):23:3: field "
             "'transport.action_timeout_ms': must be positive with a best-effort world topic "
             "dcada_world_action_r1 ('sensor_data') unless resend_ms is: a lost observation or "
             "action would stall the step");

@@ -36,6 +36,15 @@ sim::CommonParams CommonFromProto(const schema::CommonParamsProto& p) {
   c.depth_noise_std = p.depth_noise_std();
   c.rgb_noise_std = p.rgb_noise_std();
   c.lidar_sees_robots = p.lidar_sees_robots();
+  c.action_frame =
+      p.action_frame() == "world" ? sim::ActionFrame::kWorld : sim::ActionFrame::kRobot;
+  c.heading_min_speed = p.heading_min_speed();
+  c.move_radius = p.move_radius();
+  c.observed_velocity = p.observed_velocity() == "commanded" ? sim::ObservedVelocity::kCommanded
+                                                             : sim::ObservedVelocity::kApplied;
+  c.lidar_target_radius = p.lidar_target_radius();
+  c.time_feature =
+      p.time_feature() == "elapsed" ? sim::TimeFeature::kElapsed : sim::TimeFeature::kRemaining;
   return c;
 }
 
@@ -50,6 +59,21 @@ void CommonToProto(const sim::CommonParams& c, schema::CommonParamsProto* p) {
   p->set_depth_noise_std(c.depth_noise_std);
   p->set_rgb_noise_std(c.rgb_noise_std);
   p->set_lidar_sees_robots(c.lidar_sees_robots);
+  p->set_action_frame(c.action_frame == sim::ActionFrame::kWorld ? "world" : "robot");
+  p->set_heading_min_speed(c.heading_min_speed);
+  p->set_move_radius(c.move_radius);
+  p->set_observed_velocity(c.observed_velocity == sim::ObservedVelocity::kCommanded ? "commanded"
+                                                                                    : "applied");
+  p->set_lidar_target_radius(c.lidar_target_radius);
+  p->set_time_feature(c.time_feature == sim::TimeFeature::kElapsed ? "elapsed" : "remaining");
+}
+
+sim::Spawn SpawnFromText(const std::string& text) {
+  return text == "quadrant" ? sim::Spawn::kQuadrant : sim::Spawn::kCentre;
+}
+
+const char* SpawnText(sim::Spawn spawn) {
+  return spawn == sim::Spawn::kQuadrant ? "quadrant" : "centre";
 }
 
 }  // namespace
@@ -71,6 +95,12 @@ sim::EnvParams EnvFromProto(const schema::EnvParamsProto& proto, sim::EnvKind ki
       w.spawn_jitter = p.spawn_jitter();
       w.success_delivered = p.success_delivered();
       w.goal_summary_radius = p.goal_summary_radius();
+      w.extra = p.extra() == "zone_vectors" ? sim::WarehouseExtra::kZoneVectors
+                                            : sim::WarehouseExtra::kGoalSummary;
+      w.package_area_margin = p.package_area_margin();
+      w.package_clearance = p.package_clearance();
+      w.packages_avoid_zones = p.packages_avoid_zones();
+      w.packages_avoid_robots = p.packages_avoid_robots();
       break;
     }
     case sim::EnvKind::kSearchRescue: {
@@ -89,6 +119,12 @@ sim::EnvParams EnvFromProto(const schema::EnvParamsProto& proto, sim::EnvKind ki
       s.spawn_jitter = p.spawn_jitter();
       s.clear_radius = p.clear_radius();
       s.success_rescued = p.success_rescued();
+      s.health_initial = p.health_initial();
+      s.spawn = SpawnFromText(p.spawn());
+      s.debris_area_margin = p.debris_area_margin();
+      s.debris_disjoint = p.debris_disjoint();
+      s.victim_area_margin = p.victim_area_margin();
+      s.victim_clearance = p.victim_clearance();
       break;
     }
     case sim::EnvKind::kMapping: {
@@ -101,6 +137,16 @@ sim::EnvParams EnvFromProto(const schema::EnvParamsProto& proto, sim::EnvKind ki
       m.spawn_spacing = p.spawn_spacing();
       m.spawn_jitter = p.spawn_jitter();
       m.success_coverage = p.success_coverage();
+      m.spawn = SpawnFromText(p.spawn());
+      m.explore_block = p.explore() == "block";
+      m.coverage_counts_obstacle_cells = p.coverage_counts_obstacle_cells();
+      m.num_random_obstacles = p.num_random_obstacles();
+      m.random_obstacle_min_radius = p.random_obstacle_min_radius();
+      m.random_obstacle_max_radius = p.random_obstacle_max_radius();
+      m.num_points_of_interest = p.num_points_of_interest();
+      m.poi_radius = p.poi_radius();
+      m.random_area_margin = p.random_area_margin();
+      m.rgb_sees_teammates = p.rgb_sees_teammates();
       break;
     }
   }
@@ -123,6 +169,11 @@ schema::EnvParamsProto EnvToProto(const sim::EnvParams& env) {
       p->set_spawn_jitter(w.spawn_jitter);
       p->set_success_delivered(w.success_delivered);
       p->set_goal_summary_radius(w.goal_summary_radius);
+      p->set_extra(w.extra == sim::WarehouseExtra::kZoneVectors ? "zone_vectors" : "goal_summary");
+      p->set_package_area_margin(w.package_area_margin);
+      p->set_package_clearance(w.package_clearance);
+      p->set_packages_avoid_zones(w.packages_avoid_zones);
+      p->set_packages_avoid_robots(w.packages_avoid_robots);
       break;
     }
     case sim::EnvKind::kSearchRescue: {
@@ -141,6 +192,12 @@ schema::EnvParamsProto EnvToProto(const sim::EnvParams& env) {
       p->set_spawn_jitter(s.spawn_jitter);
       p->set_clear_radius(s.clear_radius);
       p->set_success_rescued(s.success_rescued);
+      p->set_health_initial(s.health_initial);
+      p->set_spawn(SpawnText(s.spawn));
+      p->set_debris_area_margin(s.debris_area_margin);
+      p->set_debris_disjoint(s.debris_disjoint);
+      p->set_victim_area_margin(s.victim_area_margin);
+      p->set_victim_clearance(s.victim_clearance);
       break;
     }
     case sim::EnvKind::kMapping: {
@@ -153,6 +210,16 @@ schema::EnvParamsProto EnvToProto(const sim::EnvParams& env) {
       p->set_spawn_spacing(m.spawn_spacing);
       p->set_spawn_jitter(m.spawn_jitter);
       p->set_success_coverage(m.success_coverage);
+      p->set_spawn(SpawnText(m.spawn));
+      p->set_explore(m.explore_block ? "block" : "disk");
+      p->set_coverage_counts_obstacle_cells(m.coverage_counts_obstacle_cells);
+      p->set_num_random_obstacles(m.num_random_obstacles);
+      p->set_random_obstacle_min_radius(m.random_obstacle_min_radius);
+      p->set_random_obstacle_max_radius(m.random_obstacle_max_radius);
+      p->set_num_points_of_interest(m.num_points_of_interest);
+      p->set_poi_radius(m.poi_radius);
+      p->set_random_area_margin(m.random_area_margin);
+      p->set_rgb_sees_teammates(m.rgb_sees_teammates);
       break;
     }
   }

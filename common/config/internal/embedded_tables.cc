@@ -1,13 +1,16 @@
 #include "common/config/internal/embedded_tables.h"
 
+#include <map>
+#include <mutex>
+
 #include "common/config/internal/checker.h"
 #include "common/config/internal/validate.h"
 
 namespace dcada::config::internal {
 namespace {
 
-Parsed<schema::EnvParamsProto> LoadEnvFile(sim::EnvKind kind) {
-  auto file = ParseEmbedded<schema::EnvParamsProto>(EnvPath(kind));
+Parsed<schema::EnvParamsProto> LoadEnvFile(sim::EnvKind kind, std::string_view world) {
+  auto file = ParseEmbedded<schema::EnvParamsProto>(EnvPath(kind, world));
   ValidateEnvFile(file, kind);
   return file;
 }
@@ -23,8 +26,10 @@ Parsed<M> LoadTable(std::string_view path, Validate validate) {
 
 }  // namespace
 
-std::string EnvPath(sim::EnvKind kind) {
-  return "configs/envs/" + std::string(sim::EnvName(kind)) + ".pbtxt";
+std::string EnvPath(sim::EnvKind kind, std::string_view world) {
+  const std::string dir =
+      world == "default" ? "configs/envs/" : "configs/envs/" + std::string(world) + "/";
+  return dir + std::string(sim::EnvName(kind)) + ".pbtxt";
 }
 
 void ValidateEnvFile(const Parsed<schema::EnvParamsProto>& file, sim::EnvKind kind) {
@@ -32,21 +37,15 @@ void ValidateEnvFile(const Parsed<schema::EnvParamsProto>& file, sim::EnvKind ki
   ValidateEnv(Checker(locator, file.message), kind);
 }
 
-const Parsed<schema::EnvParamsProto>& EnvFile(sim::EnvKind kind) {
-  switch (kind) {
-    case sim::EnvKind::kWarehouse: {
-      static const auto file = LoadEnvFile(kind);
-      return file;
-    }
-    case sim::EnvKind::kSearchRescue: {
-      static const auto file = LoadEnvFile(kind);
-      return file;
-    }
-    case sim::EnvKind::kMapping:
-      break;
-  }
-  static const auto file = LoadEnvFile(sim::EnvKind::kMapping);
-  return file;
+const Parsed<schema::EnvParamsProto>& EnvFile(sim::EnvKind kind, std::string_view world) {
+  // parsed and validated once per process; the map's nodes never move
+  static std::mutex mutex;
+  static std::map<std::string, Parsed<schema::EnvParamsProto>> files;
+  const std::string key = EnvPath(kind, world);
+  const std::lock_guard lock(mutex);
+  auto it = files.find(key);
+  if (it == files.end()) it = files.emplace(key, LoadEnvFile(kind, world)).first;
+  return it->second;
 }
 
 const Parsed<schema::HeterogeneityTable>& LevelTable() {

@@ -19,10 +19,12 @@ inline constexpr std::string_view kStressPath = "configs/stress.pbtxt";
 inline constexpr std::string_view kMethodsPath = "configs/methods.pbtxt";
 inline constexpr std::string_view kDefaultExperimentPath = "configs/experiments/default.pbtxt";
 
-// "configs/envs/<env>.pbtxt"
-std::string EnvPath(sim::EnvKind kind);
+// "configs/envs/<env>.pbtxt" for the default world, "configs/envs/<world>/<env>.pbtxt" else
+std::string EnvPath(sim::EnvKind kind, std::string_view world = "default");
 
-const Parsed<schema::EnvParamsProto>& EnvFile(sim::EnvKind kind);
+// a world preset's file of an environment (world: one of config::WorldNames())
+const Parsed<schema::EnvParamsProto>& EnvFile(sim::EnvKind kind,
+                                              std::string_view world = "default");
 const Parsed<schema::HeterogeneityTable>& LevelTable();
 const Parsed<schema::StressTable>& StressTable();
 const Parsed<schema::MethodTable>& MethodTable();

@@ -20,6 +20,12 @@ void ValidateCommon(const Checker& c) {
   c.Real("depth_noise_std", R::Closed(0.0, 10.0));
   c.Real("rgb_noise_std", R::Closed(0.0, 10.0));
   c.Bool("lidar_sees_robots");
+  c.OneOf("action_frame", {"robot", "world"});
+  c.Real("heading_min_speed", R::Closed(0.0, 10.0));
+  c.Real("move_radius", R::Closed(0.0, 10.0));
+  c.OneOf("observed_velocity", {"applied", "commanded"});
+  c.Real("lidar_target_radius", R::Closed(0.0, 10.0));
+  c.OneOf("time_feature", {"remaining", "elapsed"});
 }
 
 void ValidateCircles(const Checker& block, std::string_view field, double world) {
@@ -49,6 +55,11 @@ void ValidateWarehouse(const Checker& w) {
   w.Real("spawn_jitter", R::Closed(0.0, world / 4.0));
   w.Int("success_delivered", {1, packages});
   w.Real("goal_summary_radius", R::LeftOpen(0.0, 2.0 * world));
+  w.OneOf("extra", {"goal_summary", "zone_vectors"});
+  w.Real("package_area_margin", R::Closed(0.0, world / 2.0));
+  w.Real("package_clearance", R::Closed(0.0, world));
+  w.Bool("packages_avoid_zones");
+  w.Bool("packages_avoid_robots");
 }
 
 void ValidateSearchRescue(const Checker& s) {
@@ -59,12 +70,18 @@ void ValidateSearchRescue(const Checker& s) {
   const std::int64_t victims = s.Int("num_victims", {1, 1000});
   const double detection = s.Real("detection_radius", R::LeftOpen(0.0, world));
   s.Real("rescue_radius", R::LeftOpen(0.0, detection));
-  s.Real("health_decay", R::Closed(0.0, 1.0));
+  const double health = s.Real("health_initial", R::LeftOpen(0.0, 1e6));
+  s.Real("health_decay", R::Closed(0.0, health));
   s.Real("coverage_cell", R::LeftOpen(0.0, world));
   s.Real("spawn_spacing", R::LeftOpen(0.0, world / 2.0));
   s.Real("spawn_jitter", R::Closed(0.0, world / 4.0));
   s.Real("clear_radius", R::Closed(0.0, world / 2.0));
   s.Int("success_rescued", {1, victims});
+  s.OneOf("spawn", {"centre", "quadrant"});
+  s.Real("debris_area_margin", R::Closed(0.0, world / 2.0));
+  s.Bool("debris_disjoint");
+  s.Real("victim_area_margin", R::Closed(0.0, world / 2.0));
+  s.Real("victim_clearance", R::Closed(0.0, world));
 }
 
 void ValidateMapping(const Checker& m) {
@@ -75,6 +92,16 @@ void ValidateMapping(const Checker& m) {
   m.Real("spawn_spacing", R::LeftOpen(0.0, world / 2.0));
   m.Real("spawn_jitter", R::Closed(0.0, world / 4.0));
   m.Real("success_coverage", R::LeftOpen(0.0, 1.0));
+  m.OneOf("spawn", {"centre", "quadrant"});
+  m.OneOf("explore", {"disk", "block"});
+  m.Bool("coverage_counts_obstacle_cells");
+  m.Int("num_random_obstacles", {0, 1000});
+  const double min_radius = m.Real("random_obstacle_min_radius", R::Closed(0.0, world / 2.0));
+  m.Real("random_obstacle_max_radius", R::Closed(min_radius, world / 2.0));
+  m.Int("num_points_of_interest", {0, 64});
+  m.Real("poi_radius", R::Closed(0.0, world / 2.0));
+  m.Real("random_area_margin", R::Closed(0.0, world / 2.0));
+  m.Bool("rgb_sees_teammates");
 }
 
 // a non-empty name not seen before
