@@ -1,6 +1,7 @@
 // the sections of the targeted suites and the bookkeeping: seed-paired contrasts, ablations,
 // stress conditions, runtime and scalar feedback, and the list of runs
 #include <algorithm>
+#include <set>
 
 #include "common/eval/summary.h"
 #include "common/sweep/internal/report_groups.h"
@@ -65,8 +66,9 @@ void AddAblations(const Index& ix, const ReportSettings& settings, Report* repor
   section.paragraphs.push_back(
       std::string("Δ columns: the ablation minus full DC-Ada, paired by seed, with ")
           .append(conf)
-          .append(" t-intervals (* excludes 0). accepted/run: accepted updates summed over the "
-                  "four robots."));
+          .append(" t-intervals (* excludes 0). The full row is over the seeds the variants ran "
+                  "(so every row has the same seeds). accepted/run: accepted updates summed over "
+                  "the four robots."));
   Table csv{"ablations",
             "",
             {"env", "ablation", "n", "episodes_mean", "reward_mean", "reward_std", "success_mean",
@@ -75,16 +77,31 @@ void AddAblations(const Index& ix, const ReportSettings& settings, Report* repor
             {}};
   bool any_ablation = false;
   for (const std::string& env : ix.envs()) {
-    const Group* full = ix.Find(env, kTargetLevel, kProposed, kNone, kClean);
+    // the full method over the seeds of the variants (a ten-seed check may hold more)
+    std::set<std::uint64_t> variant_seeds;
+    for (const std::string& ablation : ix.ablations()) {
+      const Group* g = ix.Find(env, kTargetLevel, kProposed, ablation, kClean);
+      if (g == nullptr || ablation == kNone) continue;
+      for (const RunRecord* r : *g) variant_seeds.insert(r->spec.seed);
+    }
+    Group full_on_variant_seeds;
+    if (const Group* all = ix.Find(env, kTargetLevel, kProposed, kNone, kClean)) {
+      for (const RunRecord* r : *all) {
+        if (variant_seeds.empty() || variant_seeds.count(r->spec.seed) > 0) {
+          full_on_variant_seeds.push_back(r);
+        }
+      }
+    }
+    const Group* full = full_on_variant_seeds.empty() ? nullptr : &full_on_variant_seeds;
     Table md{env,
              "",
              {"variant", "seeds", "episodes/run", "reward", "success (%)", "accepted/run",
               CiHeader("Δ reward", conf), CiHeader("Δ success, pp", conf)},
              {}};
     for (const std::string& ablation : ix.ablations()) {
-      const Group* g = ix.Find(env, kTargetLevel, kProposed, ablation, kClean);
-      if (g == nullptr) continue;
       const bool is_full = ablation == kNone;
+      const Group* g = is_full ? full : ix.Find(env, kTargetLevel, kProposed, ablation, kClean);
+      if (g == nullptr) continue;
       any_ablation = any_ablation || !is_full;
       const auto episodes = Aggregate(g, Episodes);
       const auto accepted = Aggregate(g, Accepted);
