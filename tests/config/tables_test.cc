@@ -248,7 +248,7 @@ TEST(ConfigTables, AblationsOverrideDcada) {
   EXPECT_EQ(LoadMethod("dcada", "always_best"),
             with("always_best", [](MethodParams& p) { p.always_accept = true; }));
   EXPECT_EQ(LoadMethod("dcada", "short_tc"),
-            with("short_tc", [](MethodParams& p) { p.short_rollout_fraction = 0.125; }));
+            with("short_tc", [](MethodParams& p) { p.short_rollout_fraction = 0.1; }));
   EXPECT_EQ(LoadMethod("dcada", "long_tc"),
             with("long_tc", [](MethodParams& p) { p.short_rollout_fraction = 0.5; }));
   // "none" applies to every method and changes nothing

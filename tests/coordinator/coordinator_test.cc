@@ -384,6 +384,7 @@ TEST(CoordinatorTest, RejectsBadParameters) {
   no_horizon.horizon = 0;
   EXPECT_THROW(Coordinator{no_horizon}, std::invalid_argument);
   EXPECT_EQ(ShortRolloutSteps(500, 0.25), 125);
+  EXPECT_EQ(ShortRolloutSteps(500, 0.1), 50);    // the short_tc ablation
   EXPECT_EQ(ShortRolloutSteps(500, 0.125), 63);  // 62.5 rounds away from zero
   EXPECT_EQ(ShortRolloutSteps(3, 0.01), 1);
 }
