@@ -214,6 +214,7 @@ RunSummary Summarize(const config::Experiment& exp, const coord::RunLog& log) {
   s.truncated_episodes = log.truncated_episodes;
   s.rollouts = log.rollouts.size();
   s.scalar_feedback_bytes = 8 * log.returns_broadcast;
+  s.published_feedback_bytes = 8 * s.rollouts;
   s.accepted_updates = log.accepted_updates;
   for (const auto& d : log.decisions) s.decisions += d.complete ? 1 : 0;
   s.rounds = log.rounds;
@@ -290,6 +291,7 @@ std::string SummaryJson(const RunSummary& s) {
   j["std_progress"] = Optional(s.std_progress);
   j["rollouts"] = s.rollouts;
   j["scalar_feedback_bytes"] = s.scalar_feedback_bytes;
+  j["published_feedback_bytes"] = s.published_feedback_bytes;
   j["accepted_updates"] = Array(s.accepted_updates);
   j["decisions"] = s.decisions;
   j["rounds"] = s.rounds;

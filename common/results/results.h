@@ -46,8 +46,11 @@ struct RunSummary {
   std::uint64_t truncated_episodes = 0;
   /// over the counted nominal episodes; empty when there is none
   std::optional<double> mean_reward, std_reward, success_rate, mean_progress, std_progress;
-  std::uint64_t rollouts = 0;
+  std::uint64_t rollouts = 0;               ///< every rollout the run executed, of every purpose
   std::uint64_t scalar_feedback_bytes = 0;  ///< 8 bytes per return sent on the team channel
+  /// the published convention: 8 bytes per rollout return, for every rollout and every method
+  /// (the shared policy included), 8 x rollouts
+  std::uint64_t published_feedback_bytes = 0;
   std::array<std::uint64_t, 4> accepted_updates{};
   std::uint64_t decisions = 0;  ///< completed DC-Ada decisions (rounds x robots)
   std::uint64_t rounds = 0;

@@ -165,18 +165,20 @@ void AddStress(const Index& ix, Report* report) {
   report->csv.push_back(std::move(csv));
 }
 
-// runs, nominal episodes, run time, throughput and scalar feedback per method
+// runs, nominal episodes, run time, throughput and scalar feedback per method, in both byte
+// conventions: this project's (8 per return broadcast on the team channel) and the published one
+// (8 per rollout return, every rollout of every method)
 void AddRuntime(const Index& ix, Report* report) {
   Section section{"Runtime and scalar feedback", {}, {}};
   Table md{"",
            "",
            {"env", "method", "runs", "episodes/run", "median runtime (s)", "median steps/s",
-            "bytes/run"},
+            "team-channel bytes/run", "published bytes/run"},
            {}};
   Table csv{"runtime",
             "",
             {"env", "method", "ablation", "runs", "episodes_mean", "runtime_median",
-             "steps_per_second_median", "bytes_mean", "runtime_total"},
+             "steps_per_second_median", "bytes_mean", "published_bytes_mean", "runtime_total"},
             {}};
   double total_seconds = 0.0;
   std::uint64_t total_steps = 0;
@@ -190,11 +192,12 @@ void AddRuntime(const Index& ix, Report* report) {
           if (s.env == env && s.method == method && s.ablation == ablation) runs.push_back(&r);
         }
         if (runs.empty()) continue;
-        std::vector<double> seconds, rates, bytes, episodes;
+        std::vector<double> seconds, rates, bytes, published, episodes;
         for (const RunRecord* r : runs) {
           seconds.push_back(r->wall_seconds);
           rates.push_back(r->steps_per_second);
           bytes.push_back(static_cast<double>(r->scalar_feedback_bytes));
+          published.push_back(static_cast<double>(r->published_feedback_bytes));
           episodes.push_back(static_cast<double>(r->episodes));
           total_seconds += r->wall_seconds;
           total_steps += r->steps_used;
@@ -202,14 +205,16 @@ void AddRuntime(const Index& ix, Report* report) {
         all_rates.insert(all_rates.end(), rates.begin(), rates.end());
         const double ep = eval::ComputeMeanStd(episodes).mean;
         const double by = eval::ComputeMeanStd(bytes).mean;
+        const double pub = eval::ComputeMeanStd(published).mean;
         const double runtime = *Median(seconds);
         const double rate = *Median(rates);
         md.rows.push_back({env, Variant(method, ablation), std::to_string(runs.size()),
-                           Fixed(ep, 1), Fixed(runtime, 2), Fixed(rate, 0), Fixed(by, 0)});
+                           Fixed(ep, 1), Fixed(runtime, 2), Fixed(rate, 0), Fixed(by, 0),
+                           Fixed(pub, 0)});
         double sum = 0.0;
         for (const double s : seconds) sum += s;
         csv.rows.push_back({env, method, ablation, Num(runs.size()), Num(ep), Num(runtime),
-                            Num(rate), Num(by), Num(sum)});
+                            Num(rate), Num(by), Num(pub), Num(sum)});
       }
     }
   }
@@ -222,9 +227,12 @@ void AddRuntime(const Index& ix, Report* report) {
       .append(" s of run time (the sum over runs; runs in parallel overlap), median ")
       .append(Fixed(*Median(all_rates), 0))
       .append(
-          " steps/s per run. Pooled over levels and stress conditions. Bytes: 8 per scalar "
-          "return on the team channel. Published reference: 285 steps/s and about 700 s per "
-          "200,000-step run (pure NumPy, one laptop-class machine).");
+          " steps/s per run. Pooled over levels and stress conditions. Team-channel bytes: 8 per "
+          "scalar return broadcast on the team channel (0 for the methods that broadcast none). "
+          "Published bytes: the published convention, 8 per rollout return for every rollout the "
+          "run executed (nominal, baseline, candidate and gradient), for every method. Published "
+          "reference: 285 steps/s and about 700 s per 200,000-step run (pure NumPy, one "
+          "laptop-class machine).");
   section.paragraphs.push_back(std::move(totals));
   section.tables.push_back(std::move(md));
   report->sections.push_back(std::move(section));
@@ -233,12 +241,13 @@ void AddRuntime(const Index& ix, Report* report) {
 
 // every run, in table order
 void AddRunsCsv(const Index& ix, Report* report) {
-  Table csv{"runs",
-            "",
-            {"env", "level", "method", "ablation", "stress", "seed", "budget", "steps_used",
-             "episodes", "mean_reward", "success_rate", "mean_progress", "accepted_updates",
-             "scalar_feedback_bytes", "wall_seconds", "steps_per_second"},
-            {}};
+  Table csv{
+      "runs",
+      "",
+      {"env", "level", "method", "ablation", "stress", "seed", "budget", "steps_used", "episodes",
+       "mean_reward", "success_rate", "mean_progress", "accepted_updates", "rollouts",
+       "scalar_feedback_bytes", "published_feedback_bytes", "wall_seconds", "steps_per_second"},
+      {}};
   const auto opt = [](const std::optional<double>& v) { return v ? Num(*v) : ""; };
   for (const std::string& env : ix.envs()) {
     for (const std::string& level : ix.levels()) {
@@ -252,8 +261,9 @@ void AddRunsCsv(const Index& ix, Report* report) {
                                   std::to_string(r->spec.seed), std::to_string(r->budget),
                                   std::to_string(r->steps_used), std::to_string(r->episodes),
                                   opt(r->mean_reward), opt(r->success_rate), opt(r->mean_progress),
-                                  std::to_string(r->accepted_updates),
-                                  std::to_string(r->scalar_feedback_bytes), Num(r->wall_seconds),
+                                  std::to_string(r->accepted_updates), std::to_string(r->rollouts),
+                                  std::to_string(r->scalar_feedback_bytes),
+                                  std::to_string(r->published_feedback_bytes), Num(r->wall_seconds),
                                   Num(r->steps_per_second)});
             }
           }

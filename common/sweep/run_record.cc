@@ -61,7 +61,11 @@ RunRecord ParseRunRecord(std::string_view json_text, const std::string& source) 
   r.mean_reward = GetOptional(j, "mean_reward", source);
   r.success_rate = GetOptional(j, "success_rate", source);
   r.mean_progress = GetOptional(j, "mean_progress", source);
+  r.rollouts = Get<std::uint64_t>(j, "rollouts", source);
   r.scalar_feedback_bytes = Get<std::uint64_t>(j, "scalar_feedback_bytes", source);
+  r.published_feedback_bytes = j.contains("published_feedback_bytes")
+                                   ? Get<std::uint64_t>(j, "published_feedback_bytes", source)
+                                   : 8 * r.rollouts;
   for (const std::uint64_t a : Get<std::vector<std::uint64_t>>(j, "accepted_updates", source)) {
     r.accepted_updates += a;
   }

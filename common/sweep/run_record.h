@@ -19,7 +19,11 @@ struct RunRecord {
   std::uint64_t steps_used = 0;
   std::uint64_t episodes = 0;                                      ///< counted nominal episodes
   std::optional<double> mean_reward, success_rate, mean_progress;  ///< null: no episode counted
-  std::uint64_t scalar_feedback_bytes = 0;
+  std::uint64_t rollouts = 0;               ///< every rollout the run executed
+  std::uint64_t scalar_feedback_bytes = 0;  ///< 8 per return broadcast on the team channel
+  /// 8 per rollout return for every rollout (the published convention); a summary written
+  /// before the field (results version 1) gives 8 x rollouts
+  std::uint64_t published_feedback_bytes = 0;
   std::uint64_t accepted_updates = 0;  ///< summed over the four robots
   std::string task_metric;             ///< delivered, rescued or coverage
   std::vector<double> task_metric_values;

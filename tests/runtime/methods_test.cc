@@ -47,6 +47,10 @@ TEST(MethodsTest, NoMethodExceedsTheBudgetAndStepsByPurposeAddUp) {
       EXPECT_EQ(sum, s.steps_used) << what;
       EXPECT_EQ(s.episodes + s.truncated_episodes, s.nominal_episodes) << what;
       EXPECT_EQ(s.scalar_feedback_bytes, 8 * r.log.returns_broadcast) << what;
+      // the published convention: 8 bytes per rollout of every purpose, for every method
+      EXPECT_EQ(s.rollouts, r.log.rollouts.size()) << what;
+      EXPECT_EQ(s.published_feedback_bytes, 8 * s.rollouts) << what;
+      EXPECT_GT(s.published_feedback_bytes, s.scalar_feedback_bytes) << what;
       EXPECT_EQ(s.task_metric_values.size(), s.episodes) << what;
       EXPECT_EQ(s.dropped_simulator + s.dropped_robots + s.dropped_coordinator, 0U) << what;
       const bool adapts = std::string(c.method) == "dcada";

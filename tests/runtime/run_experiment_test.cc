@@ -89,6 +89,7 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
                           "mean_progress",
                           "rollouts",
                           "scalar_feedback_bytes",
+                          "published_feedback_bytes",
                           "accepted_updates",
                           "decisions",
                           "wall_seconds",
@@ -141,6 +142,8 @@ TEST(RunExperimentTest, WritesTheResultFilesWithSummaryLast) {
   // every evaluation return went on the team channel, except the one that ended the run
   const bool last_is_evaluation = lines.back()["purpose"] == "decision";
   EXPECT_EQ(j["scalar_feedback_bytes"], 8 * (evaluation - (last_is_evaluation ? 1 : 0)));
+  // the published convention counts 8 bytes for every rollout's return, nominal ones included
+  EXPECT_EQ(j["published_feedback_bytes"], 8 * (nominal + evaluation));
 
   // metadata.json: provenance and the full config, which loads back to the same experiment
   const nlohmann::json meta = nlohmann::json::parse(ReadFile(dir / "metadata.json"));

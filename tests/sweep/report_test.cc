@@ -122,6 +122,11 @@ TEST(SweepReportTest, KnownTableEntries) {
   EXPECT_EQ((*rtr)[3], "6");
   EXPECT_EQ((*rtr)[5], "2.000000");
   EXPECT_EQ((*rtr)[7], "288.000000");
+  EXPECT_EQ((*rtr)[8], "320.000000");  // 8 x (4 nominal + 36 evaluation rollouts)
+  const auto* shared = FindRow(*rt, {"mapping", "shared", "none"});
+  ASSERT_NE(shared, nullptr);
+  EXPECT_EQ((*shared)[7], "0.000000");
+  EXPECT_EQ((*shared)[8], "32.000000");  // the shared policy's 4 rollouts count too
   EXPECT_NE(FindRow(*rt, {"mapping", "dcada", "m4"}), nullptr);
 
   // every CSV is one the report command knows (to clear stale ones), and runs lists all
@@ -174,6 +179,29 @@ TEST(SweepReportTest, MergesDirectoriesAndCountsDuplicatesOnce) {
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("summary.json: field 'env' is missing"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SweepReportTest, PublishedBytesOfASummaryWrittenBeforeTheField) {
+  // results version 1 wrote rollouts but not published_feedback_bytes: 8 x rollouts
+  Fake f{{"mapping", "H0", "shared", "none", "clean", 0}, 1.0, 0.5, {0.5}, 1.0};
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(test::SummaryText(f));
+  j["rollouts"] = 400;
+  j["published_feedback_bytes"] = 123;  // as written: read, not recomputed
+  EXPECT_EQ(ParseRunRecord(j.dump(), "new").published_feedback_bytes, 123U);
+  j.erase("published_feedback_bytes");
+  const RunRecord old = ParseRunRecord(j.dump(), "old");
+  EXPECT_EQ(old.rollouts, 400U);
+  EXPECT_EQ(old.scalar_feedback_bytes, 0U);
+  EXPECT_EQ(old.published_feedback_bytes, 3200U);
+  j.erase("rollouts");
+  try {
+    ParseRunRecord(j.dump(), "older.json");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("older.json: field 'rollouts' is missing"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -39,7 +39,11 @@ inline std::string SummaryText(const Fake& f) {
   j["mean_reward"] = f.reward;
   j["success_rate"] = f.success;
   j["mean_progress"] = f.success / 2.0;
+  // dcada: 36 evaluation rollouts beside its nominal episodes, 288 bytes of broadcast returns
+  const std::uint64_t rollouts = f.episodes + (f.spec.method == "dcada" ? 36 : 0);
+  j["rollouts"] = rollouts;
   j["scalar_feedback_bytes"] = f.spec.method == "dcada" ? 288 : 0;
+  j["published_feedback_bytes"] = 8 * rollouts;
   j["accepted_updates"] = {1, 0, 2, 0};
   j["task_metric"] = {{"name", f.spec.env == "mapping" ? "coverage" : "delivered"},
                       {"values", f.metric}};
