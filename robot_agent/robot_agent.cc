@@ -475,7 +475,10 @@ void RobotAgent::ResetRun() {
 
 namespace {
 
-constexpr std::uint64_t kSnapshotMagic = 0x3153524144414344ULL;  // "DCADARS1"
+// "DCADARS2": format 2, the transform without LayerNorm gain and bias (docs/METHODS.md
+// §Transform); format 1 ("DCADARS1") held the older transform, whose phi had 64 more values
+constexpr std::uint64_t kSnapshotMagic = 0x3253524144414344ULL;
+constexpr std::uint64_t kSnapshotMagicV1 = 0x3153524144414344ULL;
 
 void PutRng(core::ByteWriter& w, const core::Rng& rng) { w.Put(rng.state()); }
 core::Rng GetRng(core::ByteReader& r) {
@@ -526,7 +529,14 @@ std::optional<RobotCheckpoint> RobotAgent::TakeCheckpoint() {
 
 void RobotAgent::Restore(std::string_view state, const std::string& what) {
   core::ByteReader r(state, what);
-  if (r.Get<std::uint64_t>() != kSnapshotMagic) r.Fail("not a robot checkpoint");
+  const auto magic = r.Get<std::uint64_t>();
+  if (magic == kSnapshotMagicV1) {
+    r.Fail(
+        "a robot checkpoint of an older build (format 1: its transform has a LayerNorm gain and "
+        "bias, this build's has none); it cannot be resumed: run the experiment again "
+        "(--overwrite)");
+  }
+  if (magic != kSnapshotMagic) r.Fail("not a robot checkpoint");
   const auto robot = r.Get<std::int32_t>();
   const auto seed = r.Get<std::uint64_t>();
   const auto kind = r.Get<std::uint8_t>();

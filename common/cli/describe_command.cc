@@ -1,4 +1,5 @@
-// `dcada describe`: the observation layout and the team's sensor suites as JSON
+// `dcada describe`: the observation layout, the team's sensor suites and the transform's
+// parameter blocks as JSON
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -6,6 +7,7 @@
 
 #include "common/cli/commands.h"
 #include "common/cli/subcommand.h"
+#include "common/nn/transform.h"
 #include "common/sim/params.h"
 
 namespace dcada::cli {
@@ -52,6 +54,17 @@ int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
     robots.push_back(r);
   }
   j["robots"] = robots;
+  // the observation transform every adapting robot puts in front of the policy: phi's blocks
+  const nn::Transform transform(layout.dim());
+  auto blocks = nlohmann::ordered_json::array();
+  for (const nn::Transform::Block& b : transform.blocks()) {
+    blocks.push_back({{"name", b.name},
+                      {"shape", b.cols == 1 ? nlohmann::ordered_json::array({b.rows})
+                                            : nlohmann::ordered_json::array({b.rows, b.cols})},
+                      {"offset", b.offset},
+                      {"size", b.size()}});
+  }
+  j["transform"] = {{"num_params", transform.num_params()}, {"blocks", blocks}};
   j["stress_params"] = {{"noise_std", exp.stress.noise_std},
                         {"dropout_prob", exp.stress.dropout_prob},
                         {"delay_steps", exp.stress.delay_steps}};
@@ -64,7 +77,9 @@ int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
 Subcommand RegisterDescribe(CLI::App& app) {
   auto opts = std::make_shared<DescribeOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "describe", "print the observation layout and each robot's sensor suite as JSON");
+      "describe",
+      "print the observation layout, each robot's sensor suite and the transform's parameter "
+      "blocks as JSON");
   AddExperimentFlags(*cmd, &opts->experiment, /*with_seed=*/false);
   return Bind(cmd, opts, &RunDescribe);
 }

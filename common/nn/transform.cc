@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace dcada::nn {
 namespace {
@@ -38,9 +39,7 @@ void ReluBackwardInPlace(const V& pre, V& grad) {
 Transform::Transform(int obs_dim) : obs_dim_(CheckedObsDim(obs_dim)) {
   const Eigen::Index d = obs_dim_;
   off_be_ = Eigen::Index{kLatent} * d;
-  off_g_ = off_be_ + kLatent;
-  off_beta_ = off_g_ + kLatent;
-  off_wh_ = off_beta_ + kLatent;
+  off_wh_ = off_be_ + kLatent;
   off_bh_ = off_wh_ + Eigen::Index{kHidden} * kLatent;
   off_wd_ = off_bh_ + kHidden;
   off_bd_ = off_wd_ + d * kHidden;
@@ -59,9 +58,16 @@ void Transform::set_params(const Eigen::VectorXf& phi) {
   phi_ = phi;
 }
 
+std::vector<Transform::Block> Transform::blocks() const {
+  const auto at = [](Eigen::Index offset) { return static_cast<int>(offset); };
+  return {{"W_e", kLatent, obs_dim_, 0},           {"b_e", kLatent, 1, at(off_be_)},
+          {"W_h", kHidden, kLatent, at(off_wh_)},  {"b_h", kHidden, 1, at(off_bh_)},
+          {"W_d", obs_dim_, kHidden, at(off_wd_)}, {"b_d", obs_dim_, 1, at(off_bd_)}};
+}
+
 struct Transform::Views {
   ConstMatrixMap w_e;
-  ConstVectorMap b_e, g, beta;
+  ConstVectorMap b_e;
   ConstMatrixMap w_h;
   ConstVectorMap b_h;
   ConstMatrixMap w_d;
@@ -74,8 +80,6 @@ Transform::Views Transform::views() const {
   const float* p = phi_.data();
   return Views{ConstMatrixMap(p, kLatent, d),
                ConstVectorMap(p + off_be_, kLatent),
-               ConstVectorMap(p + off_g_, kLatent),
-               ConstVectorMap(p + off_beta_, kLatent),
                ConstMatrixMap(p + off_wh_, kHidden, kLatent),
                ConstVectorMap(p + off_bh_, kHidden),
                ConstMatrixMap(p + off_wd_, d, kHidden),
@@ -84,7 +88,7 @@ Transform::Views Transform::views() const {
 
 void Transform::Apply(const float* obs, float* out) const {
   const Eigen::Index d = obs_dim_;
-  const auto [w_e, b_e, g, beta, w_h, b_h, w_d, b_d] = views();
+  const auto [w_e, b_e, w_h, b_h, w_d, b_d] = views();
   const ConstVectorMap o(obs, d);
 
   // encoder: ReLU(W_e o + b_e)
@@ -92,12 +96,13 @@ void Transform::Apply(const float* obs, float* out) const {
   z_.noalias() += w_e * o;
   ReluInPlace(z_);
 
-  // layer norm over the latent units (biased variance)
+  // layer norm over the latent units (biased variance), no learned affine; a zero latent stays
+  // exactly zero
   const float mean = z_.mean();
   z_.array() -= mean;
   const float var = z_.squaredNorm() / static_cast<float>(kLatent);
   const float std_dev = std::sqrt(var + kLayerNormEps);
-  z_ = (z_.array() / std_dev * g.array() + beta.array()).matrix();
+  z_ /= std_dev;
 
   // hidden layer: ReLU(W_h z + b_h)
   h_ = b_h;
@@ -122,7 +127,7 @@ void Transform::Backward(const float* obs, const float* d_out, Eigen::VectorXf* 
     throw std::invalid_argument(msg);
   }
   const Eigen::Index d = obs_dim_;
-  const auto [w_e, b_e, g, beta, w_h, b_h, w_d, b_d] = views();
+  const auto [w_e, b_e, w_h, b_h, w_d, b_d] = views();
   const ConstVectorMap o(obs, d);
   const ConstVectorMap dout(d_out, d);
   float* gp = grad_phi->data();
@@ -136,8 +141,7 @@ void Transform::Backward(const float* obs, const float* d_out, Eigen::VectorXf* 
   centred.array() -= mean;
   const float var = centred.squaredNorm() / static_cast<float>(kLatent);
   const float std_dev = std::sqrt(var + kLayerNormEps);
-  const LatentVector n = centred.array() / std_dev;
-  const LatentVector z = n.array() * g.array() + beta.array();
+  const LatentVector z = centred / std_dev;
   HiddenVector pre_h = b_h;
   pre_h.noalias() += w_h * z;
   HiddenVector h;
@@ -154,15 +158,12 @@ void Transform::Backward(const float* obs, const float* d_out, Eigen::VectorXf* 
   VectorMap(gp + off_bh_, kHidden) += dh;
   MatrixMap(gp + off_wh_, kHidden, kLatent).noalias() += dh * z.transpose();
 
-  // layer norm: gain and bias, then through the normalisation
+  // layer norm: dx = (dz - mean(dz) - z mean(dz .* z)) / std
   LatentVector dz;
   dz.noalias() = w_h.transpose() * dh;
-  VectorMap(gp + off_g_, kLatent) += dz.cwiseProduct(n);
-  VectorMap(gp + off_beta_, kLatent) += dz;
-  const LatentVector dn = dz.cwiseProduct(g);
-  const float mean_dn = dn.mean();
-  const float mean_dn_n = dn.dot(n) / static_cast<float>(kLatent);
-  LatentVector dz_pre = (dn.array() - mean_dn - n.array() * mean_dn_n) / std_dev;
+  const float mean_dz = dz.mean();
+  const float mean_dz_z = dz.dot(z) / static_cast<float>(kLatent);
+  LatentVector dz_pre = (dz.array() - mean_dz - z.array() * mean_dz_z) / std_dev;
 
   // encoder
   ReluBackwardInPlace(pre_z, dz_pre);

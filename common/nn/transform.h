@@ -2,17 +2,20 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 namespace dcada::nn {
 
-/// Observation transform g_phi (docs/METHODS.md §Transform), a residual bottleneck with LayerNorm:
-///   z     = LayerNorm(ReLU(W_e o + b_e))   d -> latent (32), LayerNorm gain g and bias beta
+/// Observation transform g_phi (docs/METHODS.md §Transform), a residual bottleneck with a
+/// LayerNorm that has no learned affine (no gain, no bias):
+///   x     = ReLU(W_e o + b_e)              d -> latent (32)
+///   z     = (x - mean(x)) / sqrt(var(x) + eps)
 ///   h     = ReLU(W_h z + b_h)              latent -> hidden (32)
 ///   o_hat = o + (W_d h + b_d)              hidden -> d
 /// All parameters live in one flat vector phi (the unit of perturbation); a zero phi is the
-/// exact identity. Layout of phi: W_e (col-major latent x d), b_e, g, beta, W_h (col-major
-/// hidden x latent), b_h, W_d (col-major d x hidden), b_d. LayerNorm uses the biased variance over
-/// the latent units: (x - mean) / sqrt(var + eps) * g + beta.
+/// exact identity. Layout of phi (blocks()): W_e (col-major latent x d), b_e, W_h (col-major
+/// hidden x latent), b_h, W_d (col-major d x hidden), b_d. The LayerNorm uses the biased variance
+/// over the latent units.
 ///
 /// Inputs are expected canonical: finite and without -0.0 (the simulator guarantees this). With a
 /// zero phi the output then equals the input bit for bit; a -0.0 input would come out as +0.0.
@@ -26,8 +29,18 @@ class Transform {
   explicit Transform(int obs_dim);
 
   int obs_dim() const { return obs_dim_; }
-  /// Number of parameters: latent*d + latent + 2*latent + hidden*latent + hidden + d*hidden + d.
+  /// Number of parameters: latent*d + latent + hidden*latent + hidden + d*hidden + d.
   int num_params() const { return static_cast<int>(phi_.size()); }
+
+  /// One block of phi: a weight matrix (rows x cols, col-major) or a bias vector (rows x 1).
+  struct Block {
+    const char* name;  ///< W_e, b_e, W_h, b_h, W_d or b_d
+    int rows, cols;
+    int offset;  ///< index of its first value in phi
+    int size() const { return rows * cols; }
+  };
+  /// The blocks of phi in layout order; they tile [0, num_params()) without gaps.
+  std::vector<Block> blocks() const;
 
   const Eigen::VectorXf& params() const { return phi_; }
   /// Replaces phi; the size must equal num_params() (std::invalid_argument otherwise).
@@ -50,7 +63,7 @@ class Transform {
  private:
   int obs_dim_;
   // offsets of the blocks of phi_, in layout order
-  Eigen::Index off_be_, off_g_, off_beta_, off_wh_, off_bh_, off_wd_, off_bd_;
+  Eigen::Index off_be_, off_wh_, off_bh_, off_wd_, off_bd_;
   // read-only maps of the parameter blocks inside phi_ (defined in transform.cc)
   struct Views;
   Views views() const;

@@ -79,6 +79,7 @@ protocol::RolloutReport ReportFromJson(const Json& j) {
 
 Json CheckpointJson(const JournalCheckpoint& c) {
   Json j;
+  j["results_version"] = kResultsVersion;
   j["checkpoint"] = c.record.index;
   j["seq"] = c.record.seq;
   j["rollouts"] = c.record.rollouts;
@@ -138,6 +139,16 @@ ResumePoint FindResumePoint(const fs::path& run_dir, int robots) {
       c = CheckpointFromJson(*it);
     } catch (const std::exception& e) {
       Fail(checkpoints, std::string("a damaged checkpoint: ") + e.what());
+    }
+    // what was computed before the checkpoint must be what this build computes
+    const int version = it->value("results_version", 1);
+    if (version != kResultsVersion) {
+      Fail(checkpoints, "checkpoint " + std::to_string(c.record.index) +
+                            " was written by a build of results version " +
+                            std::to_string(version) + ", this build is version " +
+                            std::to_string(kResultsVersion) +
+                            " and computes other results: the run cannot be resumed; run the "
+                            "experiment again (--overwrite)");
     }
     bool all = true;
     for (int r = 0; r < robots && all; ++r) {

@@ -23,7 +23,7 @@ namespace dcada::results {
 /// alters results on purpose (the same change regenerates tests/fingerprint) increments it, so
 /// that every sweep re-runs its runs; other changes keep it, so that a rebuilt binary resumes a
 /// sweep without redoing it (docs/SWEEPS.md §Resume, interruption, shards).
-inline constexpr int kResultsVersion = 1;
+inline constexpr int kResultsVersion = 2;
 
 /// Provenance recorded in metadata.json.
 struct RunInfo {

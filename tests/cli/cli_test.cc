@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/config/checkpoint.h"
@@ -75,6 +76,35 @@ TEST(CliTest, DescribeH3ReportsLayoutAndSuites) {
   for (const char* env : {"search_rescue", "mapping"}) {
     const auto d = nlohmann::json::parse(DcadaStdout(std::string("describe --env ") + env).out);
     EXPECT_EQ(d["obs_dim"], std::string(env) == "mapping" ? 70 : 71);
+  }
+}
+
+TEST(CliTest, DescribeListsTheTransformsBlocks) {
+  // phi = (W_e, b_e, W_h, b_h, W_d, b_d), no LayerNorm gain or bias: 65 d + 1,088 parameters
+  const Result r = DcadaStdout("describe --env mapping --level H3");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto t = nlohmann::json::parse(r.out)["transform"];
+  EXPECT_EQ(t["num_params"], 32 * 70 + 32 + 32 * 32 + 32 + 70 * 32 + 70);
+  EXPECT_EQ(t["num_params"], 5638);
+  const std::vector<std::string> names = {"W_e", "b_e", "W_h", "b_h", "W_d", "b_d"};
+  const std::vector<nlohmann::json> shapes = {{32, 70}, {32}, {32, 32}, {32}, {70, 32}, {70}};
+  ASSERT_EQ(t["blocks"].size(), names.size()) << t.dump();
+  int offset = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto& b = t["blocks"][i];
+    EXPECT_EQ(b["name"], names[i]);
+    EXPECT_EQ(b["shape"], shapes[i]) << names[i];
+    EXPECT_EQ(b["offset"], offset) << names[i];
+    int size = 1;
+    for (const auto& n : b["shape"]) size *= n.get<int>();
+    EXPECT_EQ(b["size"], size) << names[i];
+    offset += size;
+  }
+  EXPECT_EQ(offset, 5638);
+  for (const auto& [env, params] :
+       {std::pair{"warehouse", 5833}, std::pair{"search_rescue", 5703}}) {
+    const auto d = nlohmann::json::parse(DcadaStdout(std::string("describe --env ") + env).out);
+    EXPECT_EQ(d["transform"]["num_params"], params) << env;
   }
 }
 

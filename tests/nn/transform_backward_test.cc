@@ -30,8 +30,7 @@ struct Block {
 
 std::vector<Block> Blocks(Eigen::Index d) {
   const std::vector<std::pair<const char*, Eigen::Index>> sizes = {
-      {"W_e", kL * d},  {"b_e", kL}, {"g", kL},       {"beta", kL},
-      {"W_h", kH * kL}, {"b_h", kH}, {"W_d", d * kH}, {"b_d", d}};
+      {"W_e", kL * d}, {"b_e", kL}, {"W_h", kH * kL}, {"b_h", kH}, {"W_d", d * kH}, {"b_d", d}};
   std::vector<Block> blocks;
   Eigen::Index offset = 0;
   for (const auto& [name, n] : sizes) {
@@ -47,16 +46,11 @@ std::vector<float> RandomVector(core::Rng& rng, Eigen::Index n, double lo, doubl
   return v;
 }
 
-// a generic non-zero phi: gains near one, everything else small
+// a generic non-zero phi, every value small
 Eigen::VectorXf RandomPhi(Eigen::Index d, std::uint64_t seed) {
   core::Rng rng(seed, core::Stream::kPerturb);
   Eigen::VectorXf phi(Blocks(d).back().end);
-  for (const Block& b : Blocks(d)) {
-    const bool gain = std::string(b.name) == "g";
-    for (Eigen::Index i = b.begin; i < b.end; ++i) {
-      phi[i] = static_cast<float>(gain ? rng.Uniform(0.5, 1.5) : rng.Uniform(-0.3, 0.3));
-    }
-  }
+  for (Eigen::Index i = 0; i < phi.size(); ++i) phi[i] = static_cast<float>(rng.Uniform(-0.3, 0.3));
   return phi;
 }
 
@@ -128,11 +122,9 @@ std::vector<bool> ReluPattern(const Transform& t, const std::vector<float>& o) {
   }
   const double std_dev = std::sqrt(var + double{Transform::kLayerNormEps});
   for (Eigen::Index i = 0; i < kH; ++i) {
-    double pre = at(b[5].begin + i);
+    double pre = at(b[3].begin + i);
     for (Eigen::Index j = 0; j < kL; ++j) {
-      const double z =
-          r[static_cast<std::size_t>(j)] / std_dev * at(b[2].begin + j) + at(b[3].begin + j);
-      pre += at(b[4].begin + j * kH + i) * z;
+      pre += at(b[2].begin + j * kH + i) * (r[static_cast<std::size_t>(j)] / std_dev);
     }
     pattern.push_back(pre > 0.0);
   }
@@ -149,7 +141,8 @@ double LinearLoss(const Transform& t, const std::vector<float>& o, const std::ve
 }
 
 TEST(TransformBackwardTest, AtZeroPhiOnlyTheDecoderBiasHasAGradient) {
-  // ReLU(0) and LayerNorm of a constant stop everything but b_d; d_obs is d_out (exact)
+  // ReLU(0) and the LayerNorm of a constant (exactly 0) stop everything but b_d; d_obs is d_out
+  // (exact)
   const Transform t(73);
   core::Rng rng(1);
   const std::vector<float> o = RandomVector(rng, 73, -1.0, 1.0);

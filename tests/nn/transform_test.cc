@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/core/rng.h"
@@ -26,15 +27,13 @@ constexpr Eigen::Index kH = Transform::kHidden;
 struct Layout {
   explicit Layout(Eigen::Index obs_dim) : d(obs_dim) {
     be = kL * d;
-    g = be + kL;
-    beta = g + kL;
-    wh = beta + kL;
+    wh = be + kL;
     bh = wh + kH * kL;
     wd = bh + kH;
     bd = wd + d * kH;
     end = bd + d;
   }
-  Eigen::Index d, be, g, beta, wh, bh, wd, bd, end;
+  Eigen::Index d, be, wh, bh, wd, bd, end;
 };
 
 std::vector<float> RandomVector(core::Rng& rng, std::size_t n, double lo, double hi) {
@@ -58,15 +57,13 @@ void FillUniform(core::Rng& rng, Eigen::VectorXf& phi, Eigen::Index begin, Eigen
   for (Eigen::Index i = begin; i < end; ++i) phi[i] = static_cast<float>(rng.Uniform(lo, hi));
 }
 
-// a generic non-zero phi with gains near one
+// a generic non-zero phi
 Eigen::VectorXf RandomPhi(Eigen::Index obs_dim, std::uint64_t seed) {
   const Layout l(obs_dim);
   core::Rng rng(seed, core::Stream::kPerturb);
   Eigen::VectorXf phi(l.end);
   FillUniform(rng, phi, 0, l.be, -0.3, 0.3);
-  FillUniform(rng, phi, l.be, l.g, -0.2, 0.2);
-  FillUniform(rng, phi, l.g, l.beta, 0.5, 1.5);
-  FillUniform(rng, phi, l.beta, l.wh, -0.3, 0.3);
+  FillUniform(rng, phi, l.be, l.wh, -0.2, 0.2);
   FillUniform(rng, phi, l.wh, l.bh, -0.3, 0.3);
   FillUniform(rng, phi, l.bh, l.wd, -0.2, 0.2);
   FillUniform(rng, phi, l.wd, l.bd, -0.3, 0.3);
@@ -74,9 +71,8 @@ Eigen::VectorXf RandomPhi(Eigen::Index obs_dim, std::uint64_t seed) {
   return phi;
 }
 
-// straightforward LayerNorm in double: biased variance over all units
-std::vector<double> ReferenceLayerNorm(const std::vector<double>& x, const std::vector<double>& g,
-                                       const std::vector<double>& beta) {
+// straightforward LayerNorm in double, without affine: biased variance over all units
+std::vector<double> ReferenceLayerNorm(const std::vector<double>& x) {
   const auto n = static_cast<double>(x.size());
   double mean = 0.0;
   for (double v : x) mean += v;
@@ -86,7 +82,7 @@ std::vector<double> ReferenceLayerNorm(const std::vector<double>& x, const std::
   var /= n;
   std::vector<double> y(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    y[i] = (x[i] - mean) / std::sqrt(var + double{Transform::kLayerNormEps}) * g[i] + beta[i];
+    y[i] = (x[i] - mean) / std::sqrt(var + double{Transform::kLayerNormEps});
   }
   return y;
 }
@@ -96,16 +92,13 @@ std::vector<double> ReferenceApply(const Eigen::VectorXf& phi, const std::vector
   const auto d = static_cast<Eigen::Index>(o.size());
   const Layout l(d);
   auto at = [&](Eigen::Index i) { return double{phi[i]}; };
-  std::vector<double> pre(kL), g(kL), beta(kL);
+  std::vector<double> pre(kL);
   for (Eigen::Index i = 0; i < kL; ++i) {
     double sum = at(l.be + i);
     for (Eigen::Index j = 0; j < d; ++j) sum += at(j * kL + i) * o[static_cast<std::size_t>(j)];
-    const auto k = static_cast<std::size_t>(i);
-    pre[k] = std::max(sum, 0.0);
-    g[k] = at(l.g + i);
-    beta[k] = at(l.beta + i);
+    pre[static_cast<std::size_t>(i)] = std::max(sum, 0.0);
   }
-  const std::vector<double> z = ReferenceLayerNorm(pre, g, beta);
+  const std::vector<double> z = ReferenceLayerNorm(pre);
   std::vector<double> h(kH);
   for (Eigen::Index i = 0; i < kH; ++i) {
     double sum = at(l.bh + i);
@@ -137,11 +130,37 @@ TEST(TransformTest, NumParamsFormula) {
   for (int d : {1, 70, 71, 73}) {
     const Transform t(d);
     EXPECT_EQ(t.obs_dim(), d);
-    EXPECT_EQ(t.num_params(), 32 * d + 32 + 2 * 32 + 32 * 32 + 32 + d * 32 + d) << d;
+    EXPECT_EQ(t.num_params(), 32 * d + 32 + 32 * 32 + 32 + d * 32 + d) << d;
     EXPECT_EQ(t.params().size(), t.num_params());
     EXPECT_TRUE((t.params().array() == 0.0F).all());
   }
-  EXPECT_EQ(Transform(73).num_params(), 5897);
+  // warehouse, search and rescue, mapping (docs/METHODS.md §Transform)
+  EXPECT_EQ(Transform(73).num_params(), 5833);
+  EXPECT_EQ(Transform(71).num_params(), 5703);
+  EXPECT_EQ(Transform(70).num_params(), 5638);
+}
+
+TEST(TransformTest, BlocksTilePhiInTheDocumentedLayout) {
+  for (int d : {1, 70, 71, 73}) {
+    const Transform t(d);
+    const Layout l(d);
+    const std::vector<Transform::Block> b = t.blocks();
+    ASSERT_EQ(b.size(), 6U);
+    const std::vector<std::string> names = {"W_e", "b_e", "W_h", "b_h", "W_d", "b_d"};
+    const std::vector<Eigen::Index> offsets = {0, l.be, l.wh, l.bh, l.wd, l.bd};
+    const std::vector<std::pair<int, int>> shapes = {{32, d}, {32, 1}, {32, 32},
+                                                     {32, 1}, {d, 32}, {d, 1}};
+    int next = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      EXPECT_EQ(b[i].name, names[i]) << d;
+      EXPECT_EQ(b[i].offset, offsets[i]) << b[i].name;
+      EXPECT_EQ(b[i].offset, next) << b[i].name;
+      EXPECT_EQ(std::make_pair(b[i].rows, b[i].cols), shapes[i]) << b[i].name;
+      next += b[i].size();
+    }
+    EXPECT_EQ(next, t.num_params()) << d;
+    EXPECT_EQ(l.end, t.num_params()) << d;
+  }
 }
 
 TEST(TransformTest, ConstructorRejectsNonPositiveDim) {
@@ -264,7 +283,7 @@ TEST(TransformTest, MatchesDoublePrecisionReference) {
 // then out[i] - o[i] is the LayerNorm output z[i] for i < 32; the input is zero on those rows
 Transform LayerNormProbe(const Eigen::VectorXf& encoder_and_norm) {
   const Layout l(73);
-  constexpr float kShift = 10.0F;  // > max |z| = sqrt(31) * 1.5 + 0.5
+  constexpr float kShift = 10.0F;  // > max |z| = sqrt(31) (a LayerNorm of 32 units)
   Transform t(73);
   Eigen::VectorXf& phi = t.mutable_params();
   phi.head(l.wh) = encoder_and_norm.head(l.wh);
@@ -291,17 +310,14 @@ TEST(TransformTest, LayerNormMatchesDoublePrecisionReference) {
     const std::vector<float> out = Apply(t, o);
 
     // reference: z = LayerNorm(ReLU(W_e o + b_e)) in double
-    std::vector<double> pre(kL), g(kL), beta(kL);
+    std::vector<double> pre(kL);
     for (Eigen::Index i = 0; i < kL; ++i) {
       double sum = phi[l.be + i];
       for (Eigen::Index j = 0; j < 73; ++j)
         sum += double{phi[j * kL + i]} * o[static_cast<std::size_t>(j)];
-      const auto k = static_cast<std::size_t>(i);
-      pre[k] = std::max(sum, 0.0);
-      g[k] = phi[l.g + i];
-      beta[k] = phi[l.beta + i];
+      pre[static_cast<std::size_t>(i)] = std::max(sum, 0.0);
     }
-    const std::vector<double> z = ReferenceLayerNorm(pre, g, beta);
+    const std::vector<double> z = ReferenceLayerNorm(pre);
     for (std::size_t i = 0; i < z.size(); ++i) {
       ASSERT_NEAR(out[i], z[i], kTol) << "trial " << trial << " unit " << i;
     }
@@ -311,12 +327,8 @@ TEST(TransformTest, LayerNormMatchesDoublePrecisionReference) {
 }
 
 TEST(TransformTest, LayerNormNormalises) {
-  // with g = 1 and beta = 0 the latent has mean 0 and biased variance var / (var + eps)
-  const Layout l(73);
-  Eigen::VectorXf phi = RandomPhi(73, 11);
-  phi.segment(l.g, kL).setOnes();
-  phi.segment(l.beta, kL).setZero();
-  const Transform t = LayerNormProbe(phi);
+  // the latent has mean 0 and biased variance var / (var + eps): no gain or bias rescales it
+  const Transform t = LayerNormProbe(RandomPhi(73, 11));
   core::Rng rng(6);
   std::vector<float> o = RandomVector(rng, 73, -2.0, 2.0);
   std::fill(o.begin(), o.begin() + kL, 0.0F);
@@ -333,8 +345,9 @@ TEST(TransformTest, LayerNormNormalises) {
   EXPECT_NEAR(var, 1.0, 1e-3);  // var / (var + 1e-5) with var of O(0.1..1)
 }
 
-TEST(TransformTest, LayerNormOfConstantLatentIsBeta) {
-  // all encoder units below zero: the ReLU output is constant, so the LayerNorm gives beta
+TEST(TransformTest, LayerNormOfConstantLatentIsZero) {
+  // all encoder units below zero: the ReLU output is constant, so the LayerNorm gives exactly 0
+  // (no learned bias), and then the output is the input bit for bit
   const Layout l(73);
   Eigen::VectorXf phi = RandomPhi(73, 12);
   phi.segment(l.be, kL).setConstant(-100.0F);
@@ -343,10 +356,9 @@ TEST(TransformTest, LayerNormOfConstantLatentIsBeta) {
   std::vector<float> o = RandomVector(rng, 73, -1.0, 1.0);
   std::fill(o.begin(), o.begin() + kL, 0.0F);
   const std::vector<float> out = Apply(t, o);
-  // only the rounding of (beta + 10) - 10 remains: at most ulp(10) / 2 ~ 4.8e-7
-  for (Eigen::Index i = 0; i < kL; ++i) {
-    EXPECT_NEAR(out[static_cast<std::size_t>(i)], phi[l.beta + i], 1e-6) << i;
-  }
+  // (0 + 10) - 10 is exact
+  for (Eigen::Index i = 0; i < kL; ++i) EXPECT_EQ(out[static_cast<std::size_t>(i)], 0.0F) << i;
+  EXPECT_TRUE(SameBits(out, o));
 }
 
 TEST(TransformTest, InPlaceApplyMatchesOutOfPlace) {

@@ -1,16 +1,22 @@
 // the run journal in process: a run stopped at any point and resumed from its newest
 // checkpoint ends with files identical to an undisturbed run's, for every method; a damaged
-// robot checkpoint or a foreign journal is an error naming it (docs/FAULTS.md)
+// robot checkpoint, a foreign journal or one of an older build is an error naming it
+// (docs/FAULTS.md)
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "common/core/bytes.h"
 #include "common/core/journal_paths.h"
 #include "common/results/journal.h"
+#include "common/results/results.h"
 #include "common/runtime/run_experiment.h"
 #include "tests/config/temp_dir.h"
 #include "tests/runtime/runtime_test_util.h"
@@ -112,27 +118,48 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(p.param.env) + "_" + p.param.method + "_" + p.param.ablation;
     });
 
-TEST(ResumeErrors, ADamagedRobotCheckpointIsNamed) {
+// resumes e from dir and returns the error's text (empty when it resumed)
+std::string ResumeError(const config::Experiment& e, const nn::Policy& policy,
+                        const fs::path& dir) {
+  JournalOptions resume;
+  resume.resume = true;
+  try {
+    RunExperiment(e, policy, dir, {}, {}, resume);
+  } catch (const std::runtime_error& err) {
+    return err.what();
+  }
+  return "";
+}
+
+// a dcada run stopped after 30 rollouts, robot `robot`'s newest checkpoint file rewritten by
+// `alter`, then resumed: the error's text, and the file in `*file`
+std::string ResumeWithAlteredRobotCheckpoint(int robot,
+                                             const std::function<std::string(std::string)>& alter,
+                                             fs::path* file) {
   const config::Experiment e = Experiment({"mapping", "dcada", "none"});
   const nn::Policy policy = TestPolicy(e);
   TempDir tmp;
   const fs::path dir = tmp.path() / "run";
   RunAndStopAfter(e, policy, dir, 30);
   const results::ResumePoint p = results::FindResumePoint(dir, 4);
-  ASSERT_GT(p.at.record.index, 0U);
-  const fs::path file = core::RobotCheckpointFile(dir, 2, p.at.record.index);
-  std::string bytes = ReadFile(file);
-  bytes[bytes.size() / 2] ^= 0x10;  // one flipped bit
-  std::ofstream(file, std::ios::binary) << bytes;
-  JournalOptions resume;
-  resume.resume = true;
-  try {
-    RunExperiment(e, policy, dir, {}, {}, resume);
-    FAIL() << "a damaged checkpoint was restored";
-  } catch (const std::runtime_error& err) {
-    EXPECT_NE(std::string(err.what()).find(file.string()), std::string::npos) << err.what();
-    EXPECT_NE(std::string(err.what()).find("checksum"), std::string::npos) << err.what();
-  }
+  EXPECT_GT(p.at.record.index, 0U);
+  *file = core::RobotCheckpointFile(dir, robot, p.at.record.index);
+  const std::string altered = alter(ReadFile(*file));
+  std::ofstream(*file, std::ios::binary) << altered;
+  return ResumeError(e, policy, dir);
+}
+
+TEST(ResumeErrors, ADamagedRobotCheckpointIsNamed) {
+  fs::path file;
+  const std::string what = ResumeWithAlteredRobotCheckpoint(
+      2,
+      [](std::string bytes) {
+        bytes[bytes.size() / 2] ^= 0x10;  // one flipped bit
+        return bytes;
+      },
+      &file);
+  EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+  EXPECT_NE(what.find("checksum"), std::string::npos) << what;
 }
 
 TEST(ResumeErrors, AnotherRunsJournalIsRefused) {
@@ -152,6 +179,53 @@ TEST(ResumeErrors, AnotherRunsJournalIsRefused) {
   } catch (const std::runtime_error& err) {
     EXPECT_NE(std::string(err.what()).find("seed 7"), std::string::npos) << err.what();
   }
+}
+
+TEST(ResumeErrors, AJournalOfAnotherResultsVersionIsRefused) {
+  // checkpoints.jsonl as a build of results version 1 wrote it: no results_version field
+  const config::Experiment e = Experiment({"mapping", "shared", "none"});
+  const nn::Policy policy = TestPolicy(e);
+  TempDir tmp;
+  const fs::path dir = tmp.path() / "run";
+  RunAndStopAfter(e, policy, dir, 30);
+  const fs::path file = core::JournalDir(dir) / "checkpoints.jsonl";
+  std::istringstream lines(ReadFile(file));
+  std::string old;
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(line);
+    ASSERT_EQ(j.at("results_version"), results::kResultsVersion);
+    j.erase("results_version");
+    old.append(j.dump()).append("\n");
+  }
+  ASSERT_GT(n, 0);
+  std::ofstream(file, std::ios::binary) << old;
+  const std::string what = ResumeError(e, policy, dir);
+  EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+  EXPECT_NE(what.find("results version 1, this build is version " +
+                      std::to_string(results::kResultsVersion)),
+            std::string::npos)
+      << what;
+  EXPECT_NE(what.find("cannot be resumed"), std::string::npos) << what;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
+TEST(ResumeErrors, ARobotCheckpointOfTheOlderFormatIsRefused) {
+  // a robot state of format 1 (the transform with LayerNorm gain and bias), checksum intact
+  fs::path file;
+  const std::string what = ResumeWithAlteredRobotCheckpoint(
+      1,
+      [](const std::string& record) {
+        std::string payload = record.substr(0, record.size() - sizeof(std::uint64_t));
+        const std::uint64_t v1 = 0x3153524144414344ULL;  // "DCADARS1"
+        std::memcpy(payload.data(), &v1, sizeof v1);
+        const std::uint64_t sum = core::Fnv1a64(payload);
+        payload.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+        return payload;
+      },
+      &file);
+  EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+  EXPECT_NE(what.find("older build (format 1"), std::string::npos) << what;
 }
 
 }  // namespace
