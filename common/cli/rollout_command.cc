@@ -1,12 +1,16 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/cli/commands.h"
 #include "common/cli/flag_checks.h"
@@ -27,9 +31,37 @@ struct RolloutOptions {
   bool random_policy = false;
   bool zero_action = false;
   int episodes = 10;
-  std::string format = "jsonl";  // jsonl or table
-  std::string out_file;          // also write the JSON lines here (atomically)
+  std::string format = "jsonl";              // jsonl or table
+  std::string out_file;                      // also write the JSON lines here (atomically)
+  std::vector<std::string> drop_modalities;  // lidar, rgb, depth: as if no robot had it
 };
+
+constexpr std::array<const char*, 3> kModalities = {"lidar", "rgb", "depth"};
+
+// the sensor-dependence diagnostic: every robot loses the dropped modalities, so the World
+// fills their segments with a missing sensor's neutral values (common/sim/sensors.h); returns
+// the dropped ones in layout order, each once
+std::vector<std::string> DropModalities(const std::vector<std::string>& names,
+                                        sim::TeamSensors* team) {
+  std::vector<std::string> dropped;
+  for (const char* m : kModalities) {
+    if (std::find(names.begin(), names.end(), m) != names.end()) dropped.emplace_back(m);
+  }
+  for (const std::string& n : names) {
+    if (std::find(dropped.begin(), dropped.end(), n) == dropped.end()) {
+      throw std::invalid_argument("--drop-modality: unknown value '" + n +
+                                  "'; allowed: lidar, rgb, depth");
+    }
+  }
+  for (sim::SensorSuite& s : *team) {
+    for (const std::string& m : dropped) {
+      if (m == "lidar") s.has_lidar = false;
+      if (m == "rgb") s.has_rgb = false;
+      if (m == "depth") s.has_depth = false;
+    }
+  }
+  return dropped;
+}
 
 nlohmann::ordered_json EpisodeJson(const eval::EpisodeRecord& r) {
   nlohmann::ordered_json j;
@@ -61,14 +93,20 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   config::Overrides overrides = opts.experiment.ToOverrides();
   if (!opts.checkpoint.empty()) overrides.checkpoint = opts.checkpoint;
   const config::Experiment exp = config::LoadExperiment(opts.experiment.ConfigPath(), overrides);
-  const sim::World world(exp.env, exp.sensors, exp.stress);
+  sim::TeamSensors sensors = exp.sensors;
+  const std::vector<std::string> dropped = DropModalities(opts.drop_modalities, &sensors);
+  const sim::World world(exp.env, sensors, exp.stress);
   const PolicyChoice choice = opts.zero_action     ? PolicyChoice::kZeroAction
                               : opts.random_policy ? PolicyChoice::kRandomInit
                                                    : PolicyChoice::kCheckpoint;
   const PolicySource source = ResolvePolicy(exp, choice, !opts.checkpoint.empty());
   auto controller = MakeController(source);
-  spdlog::info("rollout: {} {} {} with {}, {} episodes from seed {}", sim::EnvName(exp.env.kind),
-               exp.level, exp.stress.name, source.description, opts.episodes, exp.seed);
+  std::string dropped_text;
+  for (const std::string& m : dropped)
+    dropped_text.append(dropped_text.empty() ? "" : ", ").append(m);
+  spdlog::info("rollout: {} {} {} with {}, {} episodes from seed {}{}", sim::EnvName(exp.env.kind),
+               exp.level, exp.stress.name, source.description, opts.episodes, exp.seed,
+               dropped.empty() ? std::string() : "; no robot has " + dropped_text);
 
   // episodes run from seeds derived from (run seed, episode index)
   sim::WorldState state;
@@ -97,6 +135,7 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   summary["env"] = std::string(sim::EnvName(exp.env.kind));
   summary["level"] = exp.level;
   summary["stress"] = exp.stress.name;
+  summary["dropped_modalities"] = dropped;
   summary["policy"] = source.description;
   summary["seed"] = exp.seed;
   summary["episodes"] = opts.episodes;
@@ -122,9 +161,10 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   }
   out << "\n"
       << sim::EnvName(exp.env.kind) << " " << exp.level << " (" << exp.stress.name << "), "
-      << source.description << ": reward " << Fixed(rw.mean, 1) << " ± " << Fixed(rw.std, 1)
-      << ", success " << Fixed(100.0 * sum.success_rate, 0) << "%, progress " << Fixed(pg.mean, 3)
-      << " ± " << Fixed(pg.std, 3) << ", " << Fixed(summary["steps_per_second"].get<double>(), 0)
+      << (dropped.empty() ? std::string() : "without " + dropped_text + ", ") << source.description
+      << ": reward " << Fixed(rw.mean, 1) << " ± " << Fixed(rw.std, 1) << ", success "
+      << Fixed(100.0 * sum.success_rate, 0) << "%, progress " << Fixed(pg.mean, 3) << " ± "
+      << Fixed(pg.std, 3) << ", " << Fixed(summary["steps_per_second"].get<double>(), 0)
       << " joint steps/s\n";
   return 0;
 }
@@ -149,6 +189,14 @@ Subcommand RegisterRollout(CLI::App& app) {
   cmd->add_option("--format", opts->format, "stdout format: jsonl or table")
       ->check(CLI::IsMember({"jsonl", "table"}));
   cmd->add_option("--out", opts->out_file, "also write the JSON lines to this file");
+  cmd->add_option("--drop-modality", opts->drop_modalities,
+                  "sensor-dependence diagnostic, repeatable: every robot's segment of this "
+                  "modality gets a missing sensor's neutral fill, as if no robot had it (lidar, "
+                  "rgb or depth)")
+      ->check(CLI::IsMember({"lidar", "rgb", "depth"}))
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return Bind(cmd, opts, &RunRollout);
 }
 

@@ -149,6 +149,49 @@ TEST(CliTest, RolloutIsDeterministicPerSeed) {
   EXPECT_NE(episodes(base + "--seed 7 --zero-action"), episodes(base + "--seed 7 --random-policy"));
 }
 
+TEST(CliTest, DropModalityIsATeamWithoutThatSensor) {
+  // --drop-modality rgb at H0 is the H0 team with has_rgb false on every robot, episode by episode
+  auto run = [](const std::string& args) {
+    auto lines = JsonLines(DcadaStdout(args).out);
+    EXPECT_FALSE(lines.empty()) << args;
+    const nlohmann::json summary = lines.empty() ? nlohmann::json() : lines.back();
+    if (!lines.empty()) lines.pop_back();
+    return std::make_pair(lines, summary);
+  };
+  const auto cfg = TempPath("no_rgb.pbtxt");
+  {
+    std::ofstream f(cfg);
+    f << "env: \"mapping\"\nlevel: \"custom\"\n";
+    for (int i = 0; i < 4; ++i) {
+      f << "robots { has_lidar: true lidar_range: 5.0 lidar_rays: 16 has_rgb: false has_depth: "
+           "true fov_deg: 60 }\n";
+    }
+  }
+  const std::string episodes = " --episodes 3 --seed 5";
+  const auto dropped = run("rollout --env mapping --level H0 --drop-modality rgb" + episodes);
+  const auto team = run("rollout --config " + cfg.string() + episodes);
+  const auto full = run("rollout --env mapping --level H0" + episodes);
+  ASSERT_EQ(dropped.first.size(), 3U);
+  EXPECT_EQ(dropped.first, team.first);
+  EXPECT_NE(dropped.first, full.first);
+  EXPECT_EQ(dropped.second["dropped_modalities"], nlohmann::json::array({"rgb"}));
+  EXPECT_EQ(full.second["dropped_modalities"], nlohmann::json::array());
+  EXPECT_EQ(dropped.second["mean_reward"], team.second["mean_reward"]);
+
+  // repeatable, listed in layout order once each; the table names them; a bad name exits 2
+  const auto two =
+      run("rollout --env mapping --level H0 --drop-modality depth --drop-modality lidar "
+          "--drop-modality depth --episodes 1 --seed 5");
+  EXPECT_EQ(two.second["dropped_modalities"], nlohmann::json::array({"lidar", "depth"}));
+  EXPECT_NE(two.first, run("rollout --env mapping --level H0 --episodes 1 --seed 5").first);
+  const Result table = DcadaStdout(
+      "rollout --env mapping --level H0 --drop-modality rgb --episodes 1 --format table");
+  EXPECT_NE(table.out.find("mapping H0 (clean), without rgb, "), std::string::npos) << table.out;
+  const Result bad = Dcada("rollout --drop-modality sonar --episodes 1");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--drop-modality"), std::string::npos) << bad.out;
+}
+
 TEST(CliTest, TableFormatAndOutFile) {
   const auto out = TempPath("episodes.jsonl");
   const Result r =
