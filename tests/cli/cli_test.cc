@@ -79,7 +79,7 @@ TEST(CliTest, DescribeH3ReportsLayoutAndSuites) {
   }
 }
 
-TEST(CliTest, DescribeListsTheTransformsBlocks) {
+TEST(CliTest, DescribeListsTheTransformBlocks) {
   // phi = (W_e, b_e, W_h, b_h, W_d, b_d), no LayerNorm gain or bias: 65 d + 1,088 parameters
   const Result r = DcadaStdout("describe --env mapping --level H3");
   ASSERT_EQ(r.status, 0) << r.out;
