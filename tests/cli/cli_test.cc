@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/config/checkpoint.h"
@@ -78,6 +79,35 @@ TEST(CliTest, DescribeH3ReportsLayoutAndSuites) {
   }
 }
 
+TEST(CliTest, DescribeListsTheTransformBlocks) {
+  // phi = (W_e, b_e, W_h, b_h, W_d, b_d), no LayerNorm gain or bias: 65 d + 1,088 parameters
+  const Result r = DcadaStdout("describe --env mapping --level H3");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto t = nlohmann::json::parse(r.out)["transform"];
+  EXPECT_EQ(t["num_params"], 32 * 70 + 32 + 32 * 32 + 32 + 70 * 32 + 70);
+  EXPECT_EQ(t["num_params"], 5638);
+  const std::vector<std::string> names = {"W_e", "b_e", "W_h", "b_h", "W_d", "b_d"};
+  const std::vector<nlohmann::json> shapes = {{32, 70}, {32}, {32, 32}, {32}, {70, 32}, {70}};
+  ASSERT_EQ(t["blocks"].size(), names.size()) << t.dump();
+  int offset = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto& b = t["blocks"][i];
+    EXPECT_EQ(b["name"], names[i]);
+    EXPECT_EQ(b["shape"], shapes[i]) << names[i];
+    EXPECT_EQ(b["offset"], offset) << names[i];
+    int size = 1;
+    for (const auto& n : b["shape"]) size *= n.get<int>();
+    EXPECT_EQ(b["size"], size) << names[i];
+    offset += size;
+  }
+  EXPECT_EQ(offset, 5638);
+  for (const auto& [env, params] :
+       {std::pair{"warehouse", 5833}, std::pair{"search_rescue", 5703}}) {
+    const auto d = nlohmann::json::parse(DcadaStdout(std::string("describe --env ") + env).out);
+    EXPECT_EQ(d["transform"]["num_params"], params) << env;
+  }
+}
+
 TEST(CliTest, RolloutPrintsOneLinePerEpisodeAndASummary) {
   const Result r = DcadaStdout(
       "rollout --env search_rescue --level H1 --episodes 3 --seed 4 "
@@ -117,6 +147,49 @@ TEST(CliTest, RolloutIsDeterministicPerSeed) {
             episodes(base + "--seed 8 --random-policy"));
   // the zero-action reference differs from the policy
   EXPECT_NE(episodes(base + "--seed 7 --zero-action"), episodes(base + "--seed 7 --random-policy"));
+}
+
+TEST(CliTest, DropModalityIsATeamWithoutThatSensor) {
+  // --drop-modality rgb at H0 is the H0 team with has_rgb false on every robot, episode by episode
+  auto run = [](const std::string& args) {
+    auto lines = JsonLines(DcadaStdout(args).out);
+    EXPECT_FALSE(lines.empty()) << args;
+    const nlohmann::json summary = lines.empty() ? nlohmann::json() : lines.back();
+    if (!lines.empty()) lines.pop_back();
+    return std::make_pair(lines, summary);
+  };
+  const auto cfg = TempPath("no_rgb.pbtxt");
+  {
+    std::ofstream f(cfg);
+    f << "env: \"mapping\"\nlevel: \"custom\"\n";
+    for (int i = 0; i < 4; ++i) {
+      f << "robots { has_lidar: true lidar_range: 5.0 lidar_rays: 16 has_rgb: false has_depth: "
+           "true fov_deg: 60 }\n";
+    }
+  }
+  const std::string episodes = " --episodes 3 --seed 5";
+  const auto dropped = run("rollout --env mapping --level H0 --drop-modality rgb" + episodes);
+  const auto team = run("rollout --config " + cfg.string() + episodes);
+  const auto full = run("rollout --env mapping --level H0" + episodes);
+  ASSERT_EQ(dropped.first.size(), 3U);
+  EXPECT_EQ(dropped.first, team.first);
+  EXPECT_NE(dropped.first, full.first);
+  EXPECT_EQ(dropped.second["dropped_modalities"], nlohmann::json::array({"rgb"}));
+  EXPECT_EQ(full.second["dropped_modalities"], nlohmann::json::array());
+  EXPECT_EQ(dropped.second["mean_reward"], team.second["mean_reward"]);
+
+  // repeatable, listed in layout order once each; the table names them; a bad name exits 2
+  const auto two =
+      run("rollout --env mapping --level H0 --drop-modality depth --drop-modality lidar "
+          "--drop-modality depth --episodes 1 --seed 5");
+  EXPECT_EQ(two.second["dropped_modalities"], nlohmann::json::array({"lidar", "depth"}));
+  EXPECT_NE(two.first, run("rollout --env mapping --level H0 --episodes 1 --seed 5").first);
+  const Result table = DcadaStdout(
+      "rollout --env mapping --level H0 --drop-modality rgb --episodes 1 --format table");
+  EXPECT_NE(table.out.find("mapping H0 (clean), without rgb, "), std::string::npos) << table.out;
+  const Result bad = Dcada("rollout --drop-modality sonar --episodes 1");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--drop-modality"), std::string::npos) << bad.out;
 }
 
 TEST(CliTest, TableFormatAndOutFile) {
