@@ -23,6 +23,7 @@ int RunDescribe(const DescribeOptions& opts, std::ostream& out) {
   const sim::ObsLayout layout = sim::ObsLayout::For(exp.env.kind);
   nlohmann::ordered_json j;
   j["env"] = std::string(sim::EnvName(exp.env.kind));
+  j["world"] = exp.env.world;
   j["level"] = exp.level;
   j["stress"] = exp.stress.name;
   j["obs_dim"] = layout.dim();

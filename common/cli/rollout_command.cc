@@ -133,6 +133,7 @@ int RunRollout(const RolloutOptions& opts, std::ostream& out) {
   nlohmann::ordered_json summary;
   summary["summary"] = true;
   summary["env"] = std::string(sim::EnvName(exp.env.kind));
+  summary["world"] = exp.env.world;
   summary["level"] = exp.level;
   summary["stress"] = exp.stress.name;
   summary["dropped_modalities"] = dropped;

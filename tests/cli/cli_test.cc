@@ -108,6 +108,30 @@ TEST(CliTest, DescribeListsTheTransformBlocks) {
   }
 }
 
+TEST(CliTest, WorldPresetReachesDescribeAndRolloutAndGuardsTheCheckpoint) {
+  const auto d = nlohmann::json::parse(DcadaStdout("describe --world paper --env mapping").out);
+  EXPECT_EQ(d["world"], "paper");
+  EXPECT_EQ(nlohmann::json::parse(DcadaStdout("describe --env mapping").out)["world"], "default");
+  // zero action in the paper mapping world: the four start blocks of 7 x 7 cells, 196 of 400
+  const Result r =
+      DcadaStdout("rollout --world paper --env mapping --level H0 --episodes 2 --zero-action");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto summary = JsonLines(r.out).back();
+  EXPECT_EQ(summary["world"], "paper");
+  EXPECT_DOUBLE_EQ(summary["mean_progress"].get<double>(), 0.49);
+  // a default-world policy in the paper world is refused, naming both presets
+  const Result wrong =
+      Dcada("rollout --world paper --env mapping --episodes 1 --checkpoint checkpoints/mapping.pb");
+  EXPECT_NE(wrong.status, 0);
+  EXPECT_NE(wrong.out.find("trained in world preset 'default'"), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("this run uses world 'paper'"), std::string::npos) << wrong.out;
+  const Result unknown = Dcada("describe --world published");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.out.find("--world: unknown value 'published'; allowed: default, paper"),
+            std::string::npos)
+      << unknown.out;
+}
+
 TEST(CliTest, RolloutPrintsOneLinePerEpisodeAndASummary) {
   const Result r = DcadaStdout(
       "rollout --env search_rescue --level H1 --episodes 3 --seed 4 "
