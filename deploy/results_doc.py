@@ -311,6 +311,17 @@ class Doc:
             return f.read().strip()
 
 
+def self_test():
+    """the statistics and the rounding on known values"""
+    m, lo, hi = paired_ci([1.0, 2.0, 3.0, 4.0, 5.0])
+    assert m == 3.0 and abs(lo - 1.0368) < 1e-3 and abs(hi - 4.9632) < 1e-3, (m, lo, hi)
+    assert mean_std([2.0, 4.0]) == (3.0, math.sqrt(2.0))
+    assert fixed(309.249, 1) == "309.2" and fixed(-0.04, 1, True) == "+0.0"
+    assert fixed(7.75, 1, True) == "+7.8" and fixed(-3.0, 0) == "-3"
+    print("results_doc: self test passed")
+    return 0
+
+
 def render(root, template):
     doc = Doc(root)
     names = {k: getattr(doc, k) for k in dir(doc) if not k.startswith("_")}
@@ -335,7 +346,10 @@ def main():
     ap.add_argument("--template", default=os.path.join(ROOT, "docs", "RESULTS.md.in"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "RESULTS.md"))
     ap.add_argument("--root", default=ROOT, help="source tree holding results/")
+    ap.add_argument("--self-test", action="store_true", help="check the statistics and exit")
     args = ap.parse_args()
+    if args.self_test:
+        return self_test()
     with open(args.template) as f:
         text = render(args.root, f.read())
     if args.check:

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "common/config/tables.h"
 #include "common/sim/world.h"
@@ -97,9 +96,9 @@ TEST(PaperWorld, LidarSeesTheTargetsAndDepthDoesNot) {
           EXPECT_LE(oa[l.lidar_offset() + k], ob[l.lidar_offset() + k] + 1e-6F);
           shorter += oa[l.lidar_offset() + k] < ob[l.lidar_offset() + k] ? 1 : 0;
         }
-        EXPECT_EQ(
-            std::memcmp(oa + l.depth_offset(), ob + l.depth_offset(), sizeof(float) * kDepthOut),
-            0);
+        for (int k = 0; k < kDepthOut; ++k) {
+          EXPECT_EQ(oa[l.depth_offset() + k], ob[l.depth_offset() + k]);
+        }
       }
     }
     EXPECT_GT(shorter, 0) << EnvName(env);
