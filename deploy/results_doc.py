@@ -80,8 +80,9 @@ def paired_ci(diffs):
 
 
 class Doc:
-    def __init__(self, root):
+    def __init__(self, root, allow_missing=False):
         self.root = root
+        self.allow_missing = allow_missing
         self.runs = {}
         # "before": the default world's runs of the previous release (LayerNorm gain in phi,
         # short_tc 0.125 T), kept to show what the adapter fix changed
@@ -94,8 +95,9 @@ class Doc:
 
     # -- selection ---------------------------------------------------------------------------
     def values(self, world, env, method, level="H3", stress="clean", ablation="none",
-               metric="reward", seeds=MAIN_SEEDS):
-        """{seed: value} of the runs of one cell."""
+               metric="reward", seeds=MAIN_SEEDS, require=True):
+        """{seed: value} of the runs of one cell: every one of `seeds` (else an error, unless
+        require is False), one run each"""
         col = METRICS[metric]
         out = {}
         for r in self.runs.get(world, []):
@@ -103,12 +105,23 @@ class Doc:
                     env, method, level, stress, ablation):
                 continue
             seed = int(r["seed"])
-            if seed in seeds and r[col] != "":
-                out[seed] = float(r[col]) * scale_for(metric)
+            if seed not in seeds:
+                continue
+            if seed in out:
+                raise SystemExit(f"results_doc: {world}: two runs of {env} {level} {method} "
+                                 f"{ablation} {stress} seed {seed}")
+            if r[col] == "":
+                raise SystemExit(f"results_doc: {world}: {env} {level} {method} {ablation} "
+                                 f"{stress} seed {seed} has no {col}")
+            out[seed] = float(r[col]) * scale_for(metric)
+        if require and len(out) != len(seeds) and not (self.allow_missing and not out):
+            missing = sorted(set(seeds) - set(out))
+            raise SystemExit(f"results_doc: {world}: {env} {level} {method} {ablation} {stress}: "
+                             f"no run for seeds {missing} (the suite is incomplete)")
         return out
 
     def has(self, world, **cell):
-        return bool(self.values(world, **cell))
+        return bool(self.values(world, require=False, **cell))
 
     # -- numbers -----------------------------------------------------------------------------
     def mean(self, world, env, method, metric="reward", **cell):
@@ -150,6 +163,21 @@ class Doc:
             return f"{fixed(m, dec, True)} (n=1)"
         text = f"{fixed(m, dec, True)} [{fixed(lo, dec)}, {fixed(hi, dec)}]"
         return f"**{text}**" if bold and (lo > 0 or hi < 0) else text
+
+    def stress_range(self, world, env, baseline="shared", metric="reward"):
+        """'from <smallest contrast> (condition) to <largest> (condition)' over the conditions"""
+        ds = [(self.diff(world, env, "dcada", baseline, metric, stress=c)[0], c) for c in STRESSES]
+        lo, hi = min(ds), max(ds)
+        return (f"from {self.contrast(world, env, 'dcada', baseline, metric, stress=lo[1])} "
+                f"({lo[1]}) to {self.contrast(world, env, 'dcada', baseline, metric, stress=hi[1])} "
+                f"({hi[1]})")
+
+    def recovered(self, world, env, level, method="dcada"):
+        """how much of the shared policy's loss from H0 to `level` the method wins back, in %"""
+        h0 = mean_std(list(self.values(world, env, "shared", level="H0").values()))[0]
+        lv = mean_std(list(self.values(world, env, "shared", level=level).values()))[0]
+        m = mean_std(list(self.values(world, env, method, level=level).values()))[0]
+        return f"{100.0 * (m - lv) / (h0 - lv):.0f}%"
 
     def sign(self, world, env, method="dcada", baseline="shared", metric="reward", **cell):
         """'higher', 'lower' or 'not distinguishable from'"""
@@ -249,12 +277,14 @@ class Doc:
                 "rollout (bytes/run) |", "|---|---|---:|---:|"]
         for env in ENVS:
             for method in METHODS:
-                team = self.values(world, env, method, metric="reward")
-                if not team:
-                    continue
-                rec = [r for r in self.runs[world] if (r["env"], r["method"], r["level"],
+                rec = [r for r in self.runs.get(world, []) if (r["env"], r["method"], r["level"],
                        r["stress"], r["ablation"]) == (env, method, "H3", "clean", "none")
                        and int(r["seed"]) in MAIN_SEEDS]
+                if not rec and self.allow_missing:
+                    continue
+                if len(rec) != len(MAIN_SEEDS):
+                    raise SystemExit(f"results_doc: {world}: {env} H3 {method}: "
+                                     f"{len(rec)} runs of seeds 0-4")
                 tb = sum(float(r["scalar_feedback_bytes"]) for r in rec) / len(rec)
                 pub = ("–" if "published_feedback_bytes" not in rec[0] else
                        f"{sum(float(r['published_feedback_bytes']) for r in rec) / len(rec):,.0f}")
@@ -271,18 +301,16 @@ class Doc:
                     a = self.values("default", env, method, level=level)
                     b = self.values("before", env, method, level=level)
                     seeds = sorted(set(a) & set(b))
-                    if not seeds:
-                        continue
                     cells = []
                     for metric in ("reward", "success"):
                         va = self.values("default", env, method, level=level, metric=metric)
                         vb = self.values("before", env, method, level=level, metric=metric)
                         m, lo, hi = paired_ci([va[x] - vb[x] for x in seeds])
                         d = decimals_for(metric, env)
-                        if lo is None:
-                            cells.append(fixed(m, d, True))
-                        elif lo == hi == m:
+                        if all(va[x] == vb[x] for x in seeds):
                             cells.append(f"{fixed(m, d, True)} (identical)")
+                        elif lo is None:
+                            cells.append(fixed(m, d, True))
                         else:
                             t = f"{fixed(m, d, True)} [{fixed(lo, d)}, {fixed(hi, d)}]"
                             cells.append(f"**{t}**" if lo > 0 or hi < 0 else t)
@@ -322,8 +350,8 @@ def self_test():
     return 0
 
 
-def render(root, template):
-    doc = Doc(root)
+def render(root, template, allow_missing=False):
+    doc = Doc(root, allow_missing)
     names = {k: getattr(doc, k) for k in dir(doc) if not k.startswith("_")}
     names.update({"ENVS": ENVS, "METHODS": METHODS, "LEVELS": LEVELS, "TEN_SEEDS": TEN_SEEDS,
                   "MAIN_SEEDS": MAIN_SEEDS})
@@ -347,11 +375,15 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "RESULTS.md"))
     ap.add_argument("--root", default=ROOT, help="source tree holding results/")
     ap.add_argument("--self-test", action="store_true", help="check the statistics and exit")
+    ap.add_argument("--draft", action="store_true",
+                    help="render cells without runs as '–' instead of failing (not with --check)")
     args = ap.parse_args()
     if args.self_test:
         return self_test()
+    if args.draft and args.check:
+        ap.error("--draft renders an incomplete page; it cannot be checked")
     with open(args.template) as f:
-        text = render(args.root, f.read())
+        text = render(args.root, f.read(), args.draft)
     if args.check:
         with open(args.out) as f:
             current = f.read()

@@ -140,7 +140,7 @@ std::string ContentSha256(const schema::Checkpoint& c) {
     b.Str(name);
     b.F64(value);
   }
-  // after every other field, and only when present, so that older files keep their hash
+  // only when present (after the metrics, before the notes), so that older files keep their hash
   if (c.has_world()) b.Str(c.world());
   b.Str(p.notes());
   return security::Sha256Hex(b.bytes());

@@ -70,6 +70,39 @@ TEST(Distributed, EveryMethodGivesTheInProcessResultsBitForBit) {
   EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
 }
 
+// the paper world preset over DDS: its checkpoint is loaded by every robot, its world by the
+// simulator, and the results equal the in-process run's bit for bit
+TEST(Distributed, ThePaperWorldGivesTheInProcessResultsBitForBit) {
+  TempDir tmp;
+  const fs::path dist = tmp.path() / "dist";
+  const fs::path local = tmp.path() / "local";
+  for (const std::string env : {"warehouse", "search_rescue"}) {
+    SCOPED_TRACE(env);
+    std::vector<std::string> flags = RunFlags("dcada", "4000");
+    flags[1] = env;
+    flags.insert(flags.end(), {"--world", "paper", "--overwrite"});
+    std::vector<std::string> launch_args = flags;
+    launch_args.insert(launch_args.begin(), {"launch", "--out", dist.string()});
+    Child launcher(Dcada(launch_args), tmp.path() / ("launch-" + env + ".log"));
+    ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
+    std::vector<std::string> run_args = flags;
+    run_args.insert(run_args.begin(), {"run", "--out", local.string()});
+    Child run(Dcada(run_args), tmp.path() / ("run-" + env + ".log"));
+    ASSERT_EQ(run.Wait(), 0) << run.log();
+    const std::string episodes = ReadFile(local / "episodes.jsonl");
+    ASSERT_FALSE(episodes.empty());
+    EXPECT_EQ(ReadFile(dist / "episodes.jsonl"), episodes);
+    const Json summary = Comparable(dist / "summary.json");
+    EXPECT_EQ(summary, Comparable(local / "summary.json"));
+    EXPECT_EQ(summary["world"], "paper");
+    const std::string policy = summary["policy"];
+    const std::string shipped = "checkpoints/paper/" + env + ".pb";
+    ASSERT_GE(policy.size(), shipped.size()) << policy;
+    EXPECT_EQ(policy.substr(policy.size() - shipped.size()), shipped) << policy;
+  }
+  EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
+}
+
 // the topics of the readers of each participant in the domain, from the built-in
 // DCPSSubscription topic, seen by an observer participant of the test's own
 std::map<std::string, std::set<std::string>> ReaderTopicsByParticipant(std::uint32_t domain,
