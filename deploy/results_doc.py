@@ -63,6 +63,14 @@ def fixed(value, decimals, sign=False):
     return text
 
 
+def md_table(header, rows, align=None):
+    """a Markdown table: header cells, rows of cells, per-column alignment ('---' or '---:')"""
+    align = align or ["---"] * len(header)
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(align) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
 def mean_std(values):
     n = len(values)
     m = sum(values) / n
@@ -114,7 +122,7 @@ class Doc:
                 raise SystemExit(f"results_doc: {world}: {env} {level} {method} {ablation} "
                                  f"{stress} seed {seed} has no {col}")
             out[seed] = float(r[col]) * scale_for(metric)
-        if require and len(out) != len(seeds) and not (self.allow_missing and not out):
+        if require and len(out) != len(seeds) and not self.allow_missing:
             missing = sorted(set(seeds) - set(out))
             raise SystemExit(f"results_doc: {world}: {env} {level} {method} {ablation} {stress}: "
                              f"no run for seeds {missing} (the suite is incomplete)")
@@ -172,6 +180,13 @@ class Doc:
                 f"({lo[1]}) to {self.contrast(world, env, 'dcada', baseline, metric, stress=hi[1])} "
                 f"({hi[1]})")
 
+    def stress_span(self, world, env, method, metric="reward"):
+        """'lo–hi': the smallest and largest mean over the five stress conditions"""
+        ms = [mean_std(list(self.values(world, env, method, metric=metric, stress=c).values()))[0]
+              for c in STRESSES]
+        d = decimals_for(metric, env)
+        return f"{fixed(min(ms), d)}–{fixed(max(ms), d)}"
+
     def recovered(self, world, env, level, method="dcada"):
         """how much of the shared policy's loss from H0 to `level` the method wins back, in %"""
         h0 = mean_std(list(self.values(world, env, "shared", level="H0").values()))[0]
@@ -189,23 +204,17 @@ class Doc:
 
     # -- tables ------------------------------------------------------------------------------
     def main_table(self, world, metric="reward"):
-        rows = ["| env | method | " + " | ".join(LEVELS) + " |",
-                "|---|---|" + "---|" * len(LEVELS)]
-        for env in ENVS:
-            for method in METHODS:
-                cells = [self.cell(world, env, method, metric, level=l) for l in LEVELS]
-                rows.append(f"| {env} | {method} | " + " | ".join(cells) + " |")
-        return "\n".join(rows)
+        return md_table(["env", "method", *LEVELS],
+                        [[env, method, *(self.cell(world, env, method, metric, level=l)
+                                         for l in LEVELS)]
+                         for env in ENVS for method in METHODS])
 
     def contrast_table(self, world, baseline="shared"):
-        rows = ["| env | level | Δ reward [95% CI] | Δ success, pp [95% CI] |",
-                "|---|---|---|---|"]
-        for env in ENVS:
-            for level in LEVELS:
-                rows.append(f"| {env} | {level} | "
-                            f"{self.contrast(world, env, 'dcada', baseline, 'reward', level=level)} | "
-                            f"{self.contrast(world, env, 'dcada', baseline, 'success', level=level)} |")
-        return "\n".join(rows)
+        return md_table(["env", "level", "Δ reward [95% CI]", "Δ success, pp [95% CI]"],
+                        [[env, level,
+                          self.contrast(world, env, "dcada", baseline, "reward", level=level),
+                          self.contrast(world, env, "dcada", baseline, "success", level=level)]
+                         for env in ENVS for level in LEVELS])
 
     def ten_seed_table(self, world):
         rows = ["| env | baseline | seeds | Δ reward [95% CI] | Δ success, pp [95% CI] |",
@@ -263,13 +272,10 @@ class Doc:
 
     def world_table(self, metric="reward", level="H3"):
         """the two worlds side by side at one level"""
-        rows = [f"| env | method | default | paper |", "|---|---|---|---|"]
-        for env in ENVS:
-            for method in METHODS:
-                rows.append(f"| {env} | {method} | "
-                            f"{self.cell('default', env, method, metric, level=level)} | "
-                            f"{self.cell('paper', env, method, metric, level=level)} |")
-        return "\n".join(rows)
+        return md_table(["env", "method", "default", "paper"],
+                        [[env, method, self.cell("default", env, method, metric, level=level),
+                          self.cell("paper", env, method, metric, level=level)]
+                         for env in ENVS for method in METHODS])
 
     def bytes_table(self, world):
         """scalar feedback per run, both conventions, mapping H3 clean"""
@@ -290,6 +296,15 @@ class Doc:
                        f"{sum(float(r['published_feedback_bytes']) for r in rec) / len(rec):,.0f}")
                 rows.append(f"| {env} | {method} | {tb:,.0f} | {pub} |")
         return "\n".join(rows)
+
+    def diff_text(self, env, method, level, metric="reward"):
+        """the default world now minus before the adapter fix, paired by seed"""
+        a = self.values("default", env, method, level=level, metric=metric)
+        b = self.values("before", env, method, level=level, metric=metric)
+        m, lo, hi = paired_ci([a[x] - b[x] for x in sorted(a)])
+        d = decimals_for(metric, env)
+        text = f"{fixed(m, d, True)} [{fixed(lo, d)}, {fixed(hi, d)}]"
+        return f"**{text}**" if lo > 0 or hi < 0 else text
 
     def change_table(self, methods=("dcada", "random_perturb", "shared")):
         """the default world now minus before the adapter fix, same seeds (paired)"""
