@@ -20,9 +20,9 @@ cmake -S "$here" -B "$build" -DDCADA_SANITIZE=address,undefined -DDCADA_BUILD_BE
   { cat "$build/configure.log"; exit 1; }
 
 # build only the executables of the unit tests (a test's name is its target's name); the
-# layout checks (tests/layout) are scripts over the node executables of build/, not code to run
-# under the sanitizers
-mapfile -t targets < <(ctest --test-dir "$build" -N -L unit -E '^layout_' |
+# layout checks (tests/layout) are scripts over the node executables of build/, and the docs
+# checks (tests/docs) python over the committed results: not code to run under the sanitizers
+mapfile -t targets < <(ctest --test-dir "$build" -N -L unit -E '^(layout|docs)_' |
   sed -n 's/^ *Test *#[0-9]*: *//p')
 if [ ${#targets[@]} -eq 0 ]; then
   echo "sanitize: no unit tests found in $build" >&2
@@ -33,6 +33,6 @@ built=$(date +%s)
 
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" -L unit -E '^layout_' --output-on-failure -j "$(nproc)" "$@"
+ctest --test-dir "$build" -L unit -E '^(layout|docs)_' --output-on-failure -j "$(nproc)" "$@"
 echo "sanitize: ${#targets[@]} unit tests clean under address,undefined" \
   "(build $((built - start)) s, tests $(($(date +%s) - built)) s)"
