@@ -47,12 +47,6 @@ std::vector<std::string> DropModalities(const std::vector<std::string>& names,
   for (const char* m : kModalities) {
     if (std::find(names.begin(), names.end(), m) != names.end()) dropped.emplace_back(m);
   }
-  for (const std::string& n : names) {
-    if (std::find(dropped.begin(), dropped.end(), n) == dropped.end()) {
-      throw std::invalid_argument("--drop-modality: unknown value '" + n +
-                                  "'; allowed: lidar, rgb, depth");
-    }
-  }
   for (sim::SensorSuite& s : *team) {
     for (const std::string& m : dropped) {
       if (m == "lidar") s.has_lidar = false;

@@ -38,9 +38,7 @@ sim::EnvParams LoadEnvParams(sim::EnvKind kind, std::string_view world) {
 }
 
 std::string ShippedCheckpoint(sim::EnvKind kind, std::string_view world) {
-  const std::string dir =
-      world == "default" ? "checkpoints/" : "checkpoints/" + std::string(world) + "/";
-  return dir + std::string(sim::EnvName(kind)) + ".pb";
+  return internal::WorldDir("checkpoints", world) + std::string(sim::EnvName(kind)) + ".pb";
 }
 
 sim::EnvParams LoadEnvParamsFile(const std::filesystem::path& file, sim::EnvKind kind) {

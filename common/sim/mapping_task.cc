@@ -40,8 +40,9 @@ class MappingTask final : public Task {
       internal::SpawnQuadrants(layout, p_.world_size, p_.spawn_jitter, common_.robot_radius, s);
     }
     // unexplorable cells are pre-marked so that they never count as newly explored
+    const bool per_episode = p_.num_random_obstacles > 0 && !p_.coverage_counts_obstacle_cells;
     const std::vector<std::uint8_t> episode_mask =
-        p_.num_random_obstacles > 0 ? Explorable(s->obstacles) : std::vector<std::uint8_t>();
+        per_episode ? Explorable(s->obstacles) : std::vector<std::uint8_t>();
     const std::vector<std::uint8_t>& mask = episode_mask.empty() ? explorable_ : episode_mask;
     s->grid.assign(mask.size(), 0);
     for (std::size_t k = 0; k < mask.size(); ++k) s->grid[k] = mask[k] == 0 ? 1 : 0;
@@ -63,7 +64,7 @@ class MappingTask final : public Task {
 
   void Extra(const WorldState& s, int /*robot*/, float* out) const override {
     out[0] = static_cast<float>(s.counters.coverage);
-    out[1] = internal::TimeFeature(s, common_);
+    out[1] = internal::TimeFraction(s, common_);
   }
 
   double Progress(const WorldState& s) const override { return s.counters.coverage; }

@@ -84,7 +84,7 @@ class SearchRescueTask final : public Task {
   void Extra(const WorldState& s, int /*robot*/, float* out) const override {
     out[0] = static_cast<float>(s.counters.found) / static_cast<float>(p_.num_victims);
     out[1] = static_cast<float>(Progress(s));
-    out[2] = internal::TimeFeature(s, common_);
+    out[2] = internal::TimeFraction(s, common_);
   }
 
   double Progress(const WorldState& s) const override {

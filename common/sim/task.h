@@ -60,7 +60,7 @@ void SpawnFormation(core::Rng& rng, Vec2 centre, double spacing, double jitter, 
 void SpawnQuadrants(core::Rng& rng, double world_size, double jitter, double robot_radius,
                     WorldState* s);
 /// the time feature of `extra` in [0, 1]: time remaining (T - t) / T or elapsed t / T
-inline float TimeFeature(const WorldState& s, const CommonParams& common) {
+inline float TimeFraction(const WorldState& s, const CommonParams& common) {
   const int t = common.time_feature == TimeFeature::kRemaining ? common.horizon - s.t : s.t;
   return static_cast<float>(t) / static_cast<float>(common.horizon);
 }

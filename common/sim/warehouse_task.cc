@@ -112,7 +112,7 @@ class WarehouseTask final : public Task {
     out[1] = static_cast<float>(goal.x);
     out[2] = static_cast<float>(goal.y);
     out[3] = static_cast<float>(std::min(1.0, s.counters.delivered / double(p_.success_delivered)));
-    out[4] = internal::TimeFeature(s, common_);
+    out[4] = internal::TimeFraction(s, common_);
   }
 
   double Progress(const WorldState& s) const override {

@@ -152,18 +152,9 @@ void World::SenseClean(WorldState* s, int robot, float* out) const {
       scene.robots[static_cast<std::size_t>(scene.num_robots++)] = {p.x, p.y, c.robot_radius};
     }
   }
-  // LiDAR may also see the pending task targets (depth does not)
+  // LiDAR may also see the pending task targets (depth does not; Observe lists them)
   Scene lidar_scene = scene;
-  if (c.lidar_target_radius > 0.0) {
-    auto& circles = s->scratch_lidar_targets;
-    circles.clear();
-    for (const Target& t : s->targets) {
-      if (t.active && t.kind != TargetKind::kDropoff) {
-        circles.push_back({t.pos.x, t.pos.y, c.lidar_target_radius});
-      }
-    }
-    lidar_scene.targets = &circles;
-  }
+  if (c.lidar_target_radius > 0.0) lidar_scene.targets = &s->scratch_lidar_targets;
   SenseLidar(g, lidar_scene, self, c.lidar_noise_std, rng, &s->scratch_rays,
              out + layout_.lidar_offset());
   // camera targets: pending task targets, or teammates where the task has none
@@ -193,6 +184,17 @@ void World::Observe(WorldState* s, bool first) const {
   const int d = obs_dim();
   s->scratch_clean.resize(static_cast<std::size_t>(d));
   float* clean = s->scratch_clean.data();
+  // the pending task targets as LiDAR circles, the same for every robot of this step
+  const double target_radius = params_.common.lidar_target_radius;
+  if (target_radius > 0.0) {
+    auto& circles = s->scratch_lidar_targets;
+    circles.clear();
+    for (const Target& t : s->targets) {
+      if (t.active && t.kind != TargetKind::kDropoff) {
+        circles.push_back({t.pos.x, t.pos.y, target_radius});
+      }
+    }
+  }
   for (int i = 0; i < kNumRobots; ++i) {
     const auto iu = static_cast<std::size_t>(i);
     SenseClean(s, i, clean);

@@ -26,10 +26,15 @@ Parsed<M> LoadTable(std::string_view path, Validate validate) {
 
 }  // namespace
 
+std::string WorldDir(std::string_view root, std::string_view world) {
+  std::string dir(root);
+  dir.append("/");
+  if (world != "default") dir.append(world).append("/");
+  return dir;
+}
+
 std::string EnvPath(sim::EnvKind kind, std::string_view world) {
-  const std::string dir =
-      world == "default" ? "configs/envs/" : "configs/envs/" + std::string(world) + "/";
-  return dir + std::string(sim::EnvName(kind)) + ".pbtxt";
+  return WorldDir("configs/envs", world) + std::string(sim::EnvName(kind)) + ".pbtxt";
 }
 
 void ValidateEnvFile(const Parsed<schema::EnvParamsProto>& file, sim::EnvKind kind) {

@@ -19,6 +19,9 @@ inline constexpr std::string_view kStressPath = "configs/stress.pbtxt";
 inline constexpr std::string_view kMethodsPath = "configs/methods.pbtxt";
 inline constexpr std::string_view kDefaultExperimentPath = "configs/experiments/default.pbtxt";
 
+// "<root>/" for the default world, "<root>/<world>/" for another (configs/envs, checkpoints)
+std::string WorldDir(std::string_view root, std::string_view world);
+
 // "configs/envs/<env>.pbtxt" for the default world, "configs/envs/<world>/<env>.pbtxt" else
 std::string EnvPath(sim::EnvKind kind, std::string_view world = "default");
 
