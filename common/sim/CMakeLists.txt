@@ -2,6 +2,7 @@ add_library(dcada_sim
   params.cc
   geometry.cc
   sensors.cc
+  ray_kernel.cc
   stress.cc
   world.cc
   warehouse_task.cc
@@ -10,3 +11,5 @@ add_library(dcada_sim
   task.cc)
 add_library(dcada::sim ALIAS dcada_sim)
 target_link_libraries(dcada_sim PUBLIC dcada::core)
+# lets the ray kernel's std::sqrt vectorise; no value changes (common/sim/ray_kernel.cc)
+set_source_files_properties(ray_kernel.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -1,8 +1,11 @@
 #include "common/sim/sensors.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+
+#include "common/sim/ray_kernel.h"
 
 namespace dcada::sim {
 namespace {
@@ -10,6 +13,20 @@ namespace {
 Vec2 Rotate(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
 
 float Clip01(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
+
+// up to kRayChunk rays of one sensor, rotated by the robot's heading, and their distances
+struct Chunk {
+  std::array<double, kRayChunk> dx{};
+  std::array<double, kRayChunk> dy{};
+  std::array<double, kRayChunk> d{};
+  void Aim(const Vec2* dirs, int count, double c, double s) {
+    for (int j = 0; j < count; ++j) {
+      const Vec2 v = Rotate(dirs[j], c, s);
+      dx[static_cast<std::size_t>(j)] = v.x;
+      dy[static_cast<std::size_t>(j)] = v.y;
+    }
+  }
+};
 
 }  // namespace
 
@@ -68,10 +85,18 @@ void SenseLidar(const SensorGeometry& g, const Scene& scene, const RobotState& r
   const double c = std::cos(robot.heading);
   const double s = std::sin(robot.heading);
   const double range = g.suite.lidar_range;
+  const int n = static_cast<int>(g.lidar_dirs.size());
   scratch->resize(g.lidar_dirs.size());
-  for (std::size_t j = 0; j < g.lidar_dirs.size(); ++j) {
-    const double d = CastRay(scene, robot.pos, Rotate(g.lidar_dirs[j], c, s), range);
-    (*scratch)[j] = Clip01(d / range + noise_std * rng.Normal());
+  // the rays in chunks, side by side (CastRays); then the noise, ray by ray in order
+  for (int start = 0; start < n; start += kRayChunk) {
+    const int count = std::min(kRayChunk, n - start);
+    Chunk ch;
+    ch.Aim(g.lidar_dirs.data() + start, count, c, s);
+    CastRays(scene, robot.pos, ch.dx.data(), ch.dy.data(), count, range, ch.d.data());
+    for (int j = 0; j < count; ++j) {
+      (*scratch)[static_cast<std::size_t>(start + j)] =
+          Clip01(ch.d[static_cast<std::size_t>(j)] / range + noise_std * rng.Normal());
+    }
   }
   ResampleRays(*scratch, out);
 }
@@ -84,10 +109,12 @@ void SenseDepth(const SensorGeometry& g, const Scene& scene, const RobotState& r
   }
   const double c = std::cos(robot.heading);
   const double s = std::sin(robot.heading);
+  static_assert(kDepthOut <= kRayChunk);
+  Chunk ch;
+  ch.Aim(g.depth_dirs.data(), kDepthOut, c, s);
+  CastRays(scene, robot.pos, ch.dx.data(), ch.dy.data(), kDepthOut, depth_range, ch.d.data());
   for (int k = 0; k < kDepthOut; ++k) {
-    const double d = CastRay(scene, robot.pos,
-                             Rotate(g.depth_dirs[static_cast<std::size_t>(k)], c, s), depth_range);
-    out[k] = Clip01(d / depth_range + noise_std * rng.Normal());
+    out[k] = Clip01(ch.d[static_cast<std::size_t>(k)] / depth_range + noise_std * rng.Normal());
   }
 }
 

@@ -1,8 +1,13 @@
 // one joint step (4 robots: sensors, transform, policy, physics) per environment on one core
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cmath>
+#include <vector>
+
 #include "common/config/tables.h"
 #include "common/eval/controller.h"
+#include "common/sim/ray_kernel.h"
 #include "common/sim/world.h"
 
 namespace {
@@ -40,6 +45,52 @@ void BM_JointStep(benchmark::State& bench, EnvKind env, const char* level) {
 void BM_SimOnlyStep(benchmark::State& bench, EnvKind env, const char* level) {
   RunSteps(bench, env, level, false);
 }
+
+// a LiDAR sweep of 16 rays in a search-and-rescue-like scene (12 debris disks, 3 robots, 30 x 30):
+// ray by ray through CastRay, or as one CastRays call (one lane per ray; the same bits)
+struct RayScene {
+  std::vector<dcada::sim::Circle> debris;
+  dcada::sim::Scene scene;
+  std::array<double, dcada::sim::kRayChunk> dx{};
+  std::array<double, dcada::sim::kRayChunk> dy{};
+  RayScene() {
+    dcada::core::Rng rng(7);
+    for (int k = 0; k < 12; ++k) {
+      debris.push_back({rng.Uniform(2.0, 28.0), rng.Uniform(2.0, 28.0), rng.Uniform(0.5, 1.2)});
+    }
+    scene.world_size = 30.0;
+    scene.obstacles = &debris;
+    scene.num_robots = 3;
+    scene.robots = {{{14.0, 14.0, 0.25}, {16.0, 14.0, 0.25}, {14.0, 16.0, 0.25}}};
+    for (int j = 0; j < dcada::sim::kRayChunk; ++j) {
+      const double a = 0.3 + 2.0 * 3.141592653589793 * j / dcada::sim::kRayChunk;
+      dx[static_cast<std::size_t>(j)] = std::cos(a);
+      dy[static_cast<std::size_t>(j)] = std::sin(a);
+    }
+  }
+};
+
+void BM_RaySweepOneByOne(benchmark::State& bench) {
+  const RayScene r;
+  std::array<double, dcada::sim::kRayChunk> d{};
+  for (auto _ : bench) {
+    for (std::size_t j = 0; j < d.size(); ++j) {
+      d[j] = dcada::sim::CastRay(r.scene, {16.0, 16.0}, {r.dx[j], r.dy[j]}, 5.0);
+    }
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+void BM_RaySweepKernel(benchmark::State& bench) {
+  const RayScene r;
+  std::array<double, dcada::sim::kRayChunk> d{};
+  for (auto _ : bench) {
+    dcada::sim::CastRays(r.scene, {16.0, 16.0}, r.dx.data(), r.dy.data(), dcada::sim::kRayChunk,
+                         5.0, d.data());
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+BENCHMARK(BM_RaySweepOneByOne);
+BENCHMARK(BM_RaySweepKernel);
 
 BENCHMARK_CAPTURE(BM_JointStep, warehouse_H0, EnvKind::kWarehouse, "H0");
 BENCHMARK_CAPTURE(BM_JointStep, search_rescue_H0, EnvKind::kSearchRescue, "H0");
