@@ -1,13 +1,16 @@
 // Runs that survive faults (docs/FAULTS.md): kill -9 of the simulator, a robot or the
-// coordinator at a random point (seeded) of a distributed run makes the launcher restart the
+// coordinator at a random point (seeded: after a random number of the run's rollouts have been
+// reported, whatever the machine's speed) of a distributed run makes the launcher restart the
 // team from the newest checkpoint, and the run ends with the episodes and summary of an
 // undisturbed run; SIGKILL of the launcher itself is continued with `launch --resume`.
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -41,6 +44,24 @@ std::string Deterministic(const fs::path& dir) {
   return j.dump(1);
 }
 
+// the rollout reports in a run's journal (the coordinator appends one line per report)
+std::size_t Reports(const fs::path& run) {
+  std::ifstream in(run / "journal" / "reports.jsonl");
+  return static_cast<std::size_t>(
+      std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
+}
+
+// waits until the run's journal holds `count` reports; false when the launcher ended first or
+// a minute passed
+bool WhenReported(const fs::path& run, std::size_t count, Child* launcher) {
+  const auto deadline = Clock::now() + 60s;
+  while (Reports(run) < count) {
+    if (!launcher->running() || Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
 class RestartTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -55,8 +76,14 @@ class RestartTest : public ::testing::Test {
     reference_ = nullptr;
   }
   static fs::path Reference() { return reference_->path() / "local"; }
+  // a seeded point of the run: after 10 % to 70 % of its rollouts have been reported
+  static std::size_t KillPoint(unsigned seed) {
+    std::mt19937 rng(seed);  // NOLINT(cert-msc51-cpp): a seeded kill point, reproducible
+    const std::size_t total = Reports(Reference());
+    return total / 10 + rng() % (total * 6 / 10);
+  }
 
-  // kill -9 of the process marked `marker` after a seeded random delay into the run
+  // kill -9 of the process marked `marker` at a seeded random point of the run
   void KillOnceAndExpectIdentical(const std::string& marker, const std::string& name,
                                   unsigned seed) {
     TempDir tmp;
@@ -64,11 +91,11 @@ class RestartTest : public ::testing::Test {
     std::vector<std::string> args = RunFlags("dcada", kBudget);
     args.insert(args.begin(), {"launch", "--out", run.string(), "--timeout", "200"});
     Child launcher(Dcada(args), tmp.path() / "launch.log");
-    std::mt19937 rng(seed);  // NOLINT(cert-msc51-cpp): a seeded kill time, reproducible
-    const auto delay = std::chrono::milliseconds(300 + rng() % 2500);
+    const std::size_t kill_after = KillPoint(seed);
     const pid_t victim = WhenRunning(run, marker, &launcher);
     ASSERT_GT(victim, 0) << launcher.log();
-    std::this_thread::sleep_for(delay);
+    ASSERT_TRUE(WhenReported(run, kill_after, &launcher))
+        << "the run ended before " << kill_after << " reports: " << launcher.log();
     ASSERT_EQ(::kill(victim, SIGKILL), 0);
     const std::int64_t killed_ms = launch::UnixMillis();
     ASSERT_EQ(launcher.Wait(), 0) << launcher.log();
@@ -86,9 +113,9 @@ class RestartTest : public ::testing::Test {
     EXPECT_LT(detected_ms, 2000);
     EXPECT_FALSE(std::getline(lines, line)) << "one kill, one restart";
     std::printf(
-        "[ fault    ] kill -9 %s after %lld ms: detected in %lld ms, resumed from "
-        "checkpoint %d, %d steps redone, identical\n",
-        name.c_str(), static_cast<long long>(delay.count()), static_cast<long long>(detected_ms),
+        "[ fault    ] kill -9 %s after %zu of %zu rollout reports: detected in %lld ms, resumed "
+        "from checkpoint %d, %d steps redone, identical\n",
+        name.c_str(), kill_after, Reports(Reference()), static_cast<long long>(detected_ms),
         r["resumed_from_checkpoint"].get<int>(), r["steps_redone"].get<int>());
     EXPECT_TRUE(ProcessesMentioning(tmp.path().string()).empty());
   }
@@ -118,8 +145,9 @@ TEST_F(RestartTest, AKilledLauncherIsResumedAndTheRunEndsIdentical) {
   args.insert(args.begin(), {"launch", "--out", run.string(), "--timeout", "200"});
   Child launcher(Dcada(args), tmp.path() / "launch.log");
   ASSERT_GT(WhenRunning(run, "dcada_coordinator", &launcher), 0) << launcher.log();
-  std::mt19937 rng(14);  // NOLINT(cert-msc51-cpp): a seeded kill time, reproducible
-  std::this_thread::sleep_for(std::chrono::milliseconds(500 + rng() % 2000));
+  const std::size_t kill_after = KillPoint(14);
+  ASSERT_TRUE(WhenReported(run, kill_after, &launcher))
+      << "the run ended before " << kill_after << " reports: " << launcher.log();
   ASSERT_EQ(::kill(launcher.pid(), SIGKILL), 0);
   EXPECT_EQ(launcher.Wait(), -1);
   // its processes die with it (PR_SET_PDEATHSIG); nothing is left running
