@@ -30,11 +30,17 @@ using test::Child;
 using test::Dcada;
 using test::ProcessesMentioning;
 using test::ReadFile;
-using test::RunFlags;
 using test::TempDir;
 using test::WhenRunning;
 
 constexpr const char* kBudget = "60000";
+
+// the run's flags, with a checkpoint every 10 nominal episodes (several in a 60,000-step run)
+std::vector<std::string> RunFlags(const std::string& method, const std::string& budget) {
+  std::vector<std::string> flags = test::RunFlags(method, budget);
+  flags.insert(flags.end(), {"--checkpoint-episodes", "10"});
+  return flags;
+}
 
 // the summary without its wall-clock fields
 std::string Deterministic(const fs::path& dir) {
