@@ -11,5 +11,6 @@ add_library(dcada_sim
   task.cc)
 add_library(dcada::sim ALIAS dcada_sim)
 target_link_libraries(dcada_sim PUBLIC dcada::core)
-# lets the ray kernel's std::sqrt vectorise; no value changes (common/sim/ray_kernel.cc)
-set_source_files_properties(ray_kernel.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# the ray arithmetic's std::sqrt without the errno check: lets the kernel vectorise it and
+# spares the one-ray reference a library call per missed ray; no value changes (ray_kernel.cc)
+set_source_files_properties(ray_kernel.cc geometry.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -31,7 +31,8 @@ struct Scene {
 };
 
 /// Distance from `origin` along `dir` to the first obstacle, robot, target or wall, capped at
-/// max_dist.
+/// max_dist. One ray at a time: the sensors cast their sweeps with CastRays (ray_kernel.h), which
+/// gives each ray these bits; this is its reference.
 double CastRay(const Scene& scene, Vec2 origin, Vec2 dir, double max_dist);
 
 /// Linear resampling of `native` rays spread over 360 degrees to kLidarOut rays (circular).

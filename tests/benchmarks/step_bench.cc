@@ -3,9 +3,11 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "common/config/tables.h"
+#include "common/core/rng.h"
 #include "common/eval/controller.h"
 #include "common/sim/ray_kernel.h"
 #include "common/sim/world.h"
@@ -63,7 +65,7 @@ struct RayScene {
     scene.num_robots = 3;
     scene.robots = {{{14.0, 14.0, 0.25}, {16.0, 14.0, 0.25}, {14.0, 16.0, 0.25}}};
     for (int j = 0; j < dcada::sim::kRayChunk; ++j) {
-      const double a = 0.3 + 2.0 * 3.141592653589793 * j / dcada::sim::kRayChunk;
+      const double a = 0.3 + 2.0 * std::numbers::pi * j / dcada::sim::kRayChunk;
       dx[static_cast<std::size_t>(j)] = std::cos(a);
       dy[static_cast<std::size_t>(j)] = std::sin(a);
     }
